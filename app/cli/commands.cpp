@@ -1,0 +1,25 @@
+#include "app/cli/commands.h"
+
+#include <cstring>
+
+namespace envy::cli {
+
+// Each verb lives in its own file (cmd_*.cpp) and is listed here explicitly, so a
+// static link can never silently drop one.
+int runConvert(const std::vector<std::string>& args);
+int runInfo(const std::vector<std::string>& args);
+
+namespace {
+const Command kCommands[] = {
+    {"convert", "convert IN OUT [--to latlong|cube] [--face-res N] [--rotate-deg X Y Z]", runConvert},
+    {"info", "info FILE", runInfo},
+};
+}  // namespace
+
+const Command* findCommand(const std::string& name) {
+    for (const Command& c : kCommands)
+        if (name == c.name) return &c;
+    return nullptr;
+}
+
+}  // namespace envy::cli

@@ -1,0 +1,52 @@
+// envylight: the command-line front end. Thin: parses arguments, calls core/ and
+// nodes/, and turns envy::Error into "envylight: error: …" with exit status 2.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "app/cli/commands.h"
+#include "core/util/error.h"
+
+namespace {
+
+void printUsage(FILE* out) {
+    std::fputs(
+        "usage: envylight <command> [options]\n"
+        "\n"
+        "commands:\n"
+        "  precompute SCENE [--cache DIR]          trace and store the scene's transport\n"
+        "  render SCENE --env MAP [--out DIR]      render the scene lit by MAP (EXR + PNG)\n"
+        "  convert IN OUT [--to latlong|cube] [--face-res N] [--rotate-deg X Y Z]\n"
+        "  info FILE                               describe an env map, scene or cache\n"
+        "\n"
+        "Run 'envylight <command> --help' for a command's options; docs/cli.md has them all.\n",
+        out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        printUsage(stderr);
+        return 2;
+    }
+    const std::string verb = argv[1];
+    if (verb == "--help" || verb == "-h" || verb == "help") {
+        printUsage(stdout);
+        return 0;
+    }
+    std::vector<std::string> args(argv + 2, argv + argc);
+    try {
+        const envy::cli::Command* cmd = envy::cli::findCommand(verb);
+        if (!cmd) throw envy::Error("unknown command '" + verb + "' (run 'envylight --help')");
+        return cmd->run(args);
+    } catch (const envy::Cancelled&) {
+        std::fprintf(stderr, "envylight: cancelled\n");
+        return 130;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "envylight: error: %s\n", e.what());
+        return 2;
+    }
+}

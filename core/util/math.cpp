@@ -1,0 +1,33 @@
+#include "core/util/math.h"
+
+#include <cmath>
+
+namespace envy {
+
+Mat3 eulerXyzDegrees(const Vec3& degrees) {
+    const Vec3 r = glm::radians(degrees);
+    const float cx = std::cos(r.x), sx = std::sin(r.x);
+    const float cy = std::cos(r.y), sy = std::sin(r.y);
+    const float cz = std::cos(r.z), sz = std::sin(r.z);
+    // glm is column-major: Mat3(c0, c1, c2).
+    const Mat3 rx(1, 0, 0, 0, cx, sx, 0, -sx, cx);
+    const Mat3 ry(cy, 0, -sy, 0, 1, 0, sy, 0, cy);
+    const Mat3 rz(cz, sz, 0, -sz, cz, 0, 0, 0, 1);
+    return rz * ry * rx;
+}
+
+Quat minimalRotation(const Vec3& from, const Vec3& to) {
+    const Vec3 a = glm::normalize(from), b = glm::normalize(to);
+    const float d = glm::dot(a, b);
+    if (d > 1.0f - 1e-7f) return Quat(1, 0, 0, 0);
+    if (d < -1.0f + 1e-7f) {
+        // Opposite: any axis perpendicular to a works; pick the most stable one.
+        Vec3 axis = glm::cross(std::abs(a.x) < 0.9f ? Vec3(1, 0, 0) : Vec3(0, 1, 0), a);
+        return glm::angleAxis(kPi, glm::normalize(axis));
+    }
+    const Vec3 axis = glm::cross(a, b);
+    const float s = std::sqrt((1.0f + d) * 2.0f);
+    return glm::normalize(Quat(s * 0.5f, axis.x / s, axis.y / s, axis.z / s));
+}
+
+}  // namespace envy

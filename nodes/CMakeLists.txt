@@ -1,0 +1,1 @@
+envy_module(envy_nodes . envy_core)
