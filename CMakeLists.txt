@@ -16,7 +16,6 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
 option(ENVY_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
 option(ENVY_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(ENVY_BUILD_GUI "Build the Qt GUI" ON)
 
 include(cmake/Dependencies.cmake)
 include(cmake/EnvyModule.cmake)

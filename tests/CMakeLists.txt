@@ -8,3 +8,8 @@ envy_tests(envy_prt_tests       core/prt       envy_prt)
 envy_tests(envy_edit_tests      core/edit      envy_edit)
 envy_tests(envy_nodes_tests     nodes          envy_nodes)
 envy_tests(envy_cli_tests       app            envy_core)
+if(TARGET envy_cli_tests)
+  # The CLI tests run the real binary, as a user would.
+  add_dependencies(envy_cli_tests envylight)
+  target_compile_definitions(envy_cli_tests PRIVATE ENVY_CLI="$<TARGET_FILE:envylight>")
+endif()

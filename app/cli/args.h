@@ -1,0 +1,34 @@
+#pragma once
+/// \file A small, strict argument parser: unknown options are errors, not ignored.
+#include <map>
+#include <string>
+#include <vector>
+
+namespace envy::cli {
+
+class Args {
+public:
+    /// \p valued lists options that take values, with their value counts
+    /// (e.g. {"--out", 1}, {"--rotate-deg", 3}); \p flags lists options without values.
+    Args(const std::string& command, const std::vector<std::string>& argv, const std::map<std::string, int>& valued,
+         const std::vector<std::string>& flags);
+
+    const std::vector<std::string>& positional() const { return positional_; }
+    /// Requires exactly \p n positional arguments named by \p names (for the message).
+    void requirePositional(const std::vector<std::string>& names) const;
+
+    bool has(const std::string& opt) const { return values_.count(opt) != 0; }
+    std::string get(const std::string& opt, const std::string& fallback = "") const;
+    const std::vector<std::string>& getAll(const std::string& opt) const;
+    int getInt(const std::string& opt, int fallback) const;
+    float getFloat(const std::string& opt, float fallback) const;
+    bool helpRequested() const { return help_; }
+
+private:
+    std::string command_;
+    std::vector<std::string> positional_;
+    std::map<std::string, std::vector<std::string>> values_;
+    bool help_ = false;
+};
+
+}  // namespace envy::cli

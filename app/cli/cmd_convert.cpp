@@ -1,0 +1,51 @@
+// envylight convert IN OUT [--to latlong|cube] [--face-res N] [--height H] [--rotate-deg X Y Z]
+#include <chrono>
+#include <cstdio>
+
+#include "app/cli/args.h"
+#include "core/envmap/convert.h"
+#include "core/envmap/envmap_io.h"
+#include "core/util/error.h"
+
+namespace envy::cli {
+
+int runConvert(const std::vector<std::string>& argv) {
+    Args args("convert", argv, {{"--to", 1}, {"--face-res", 1}, {"--height", 1}, {"--rotate-deg", 3}}, {});
+    if (args.helpRequested()) {
+        std::puts("usage: envylight convert IN OUT [--to latlong|cube] [--face-res N] [--height H]\n"
+                  "                         [--rotate-deg X Y Z]\n"
+                  "Reads an EXR or .hdr environment map and writes it as an EXR lat-long or cube map\n"
+                  "(with the envmap attribute). --face-res sets the cube face size used internally and\n"
+                  "written for cubes; --height sets the lat-long height (width = 2·height).");
+        return 0;
+    }
+    args.requirePositional({"IN", "OUT"});
+    const std::string in = args.positional()[0], out = args.positional()[1];
+    const std::string to = args.get("--to", "latlong");
+    if (to != "latlong" && to != "cube")
+        throw Error("convert", "--to must be 'latlong' or 'cube', got '" + to + "'");
+    const int faceRes = args.getInt("--face-res", 0);
+    if (args.has("--face-res") && faceRes <= 0) throw Error("convert", "--face-res must be positive");
+    EnvMapFile file = readEnvMap(in, faceRes);
+    CubeMap map = std::move(file.map);
+    if (args.has("--rotate-deg")) {
+        const auto& r = args.getAll("--rotate-deg");
+        Vec3 deg;
+        for (int k = 0; k < 3; ++k) {
+            char* end = nullptr;
+            deg[k] = std::strtof(r[size_t(k)].c_str(), &end);
+            if (*end != '\0') throw Error("convert", "--rotate-deg expects three numbers, got '" + r[size_t(k)] + "'");
+        }
+        map = rotate(map, eulerXyzDegrees(deg));
+    }
+    const int height = args.getInt("--height", to == "latlong" && file.layout == EnvmapLayout::LatLong ? file.height : 0);
+    writeEnvMap(out, map, to == "cube" ? EnvmapLayout::Cube : EnvmapLayout::LatLong, height);
+    std::printf("wrote %s (%s, %s)\n", out.c_str(), to.c_str(),
+                to == "cube" ? (std::to_string(map.faceRes()) + "² per face").c_str()
+                             : (std::to_string(2 * (height ? height : 2 * map.faceRes())) + "×" +
+                                std::to_string(height ? height : 2 * map.faceRes()))
+                                   .c_str());
+    return 0;
+}
+
+}  // namespace envy::cli

@@ -1,0 +1,34 @@
+#pragma once
+/// \file Environment-map files: EXR (lat-long or cube) and Radiance .hdr in, EXR out.
+#include <string>
+
+#include "core/envmap/cubemap.h"
+#include "core/envmap/latlong.h"
+
+namespace envy {
+
+/// What was read, before any resampling.
+struct EnvMapFile {
+    CubeMap map;                                  ///< as a cube map at the requested face resolution
+    EnvmapLayout layout = EnvmapLayout::LatLong;  ///< layout of the file
+    int width = 0, height = 0;                    ///< file resolution
+};
+
+/// Reads \p path (.exr, .hdr or .pic). The layout comes from the EXR `envmap` attribute,
+/// else from the aspect (2:1 lat-long, 1:6 cube); anything else is an error that says so.
+/// \p faceRes 0 keeps the file's own resolution (a cube's face size; for lat-long the
+/// power of two nearest below height/2).
+EnvMapFile readEnvMap(const std::string& path, int faceRes = 0);
+/// readEnvMap(path, faceRes).map
+CubeMap loadEnvMap(const std::string& path, int faceRes = 0);
+
+/// Writes an EXR with the `envmap` attribute: a cube (N×6N, OpenEXR face layout) or a
+/// lat-long of \p latLongHeight rows (0: 2·faceRes). Atomic (temporary file + rename).
+void writeEnvMap(const std::string& path, const CubeMap& map, EnvmapLayout layout, int latLongHeight = 0);
+
+/// The OpenEXR cube-map image (N wide, 6N tall; faces flipped as Imf::CubeMap::pixelPosition).
+ImageRgb cubeToImage(const CubeMap& map);
+/// Inverse of cubeToImage; \p image must be N×6N.
+CubeMap cubeFromImage(const ImageRgb& image);
+
+}  // namespace envy

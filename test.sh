@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Quick start, part 2: install what is missing, build, and run every test through ctest.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+"$ROOT/scripts/setup.sh"
+"$ROOT/scripts/build.sh"
+cd "${ENVY_BUILD_DIR:-$ROOT/build}"
+ctest --output-on-failure -j"$(nproc)" "$@"
