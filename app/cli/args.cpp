@@ -62,6 +62,17 @@ int Args::getInt(const std::string& opt, int fallback) const {
     return int(v);
 }
 
+std::vector<float> Args::getFloats(const std::string& opt) const {
+    std::vector<float> out;
+    for (const std::string& s : getAll(opt)) {
+        char* end = nullptr;
+        const float v = std::strtof(s.c_str(), &end);
+        if (s.empty() || *end != '\0') throw Error(command_, "option " + opt + " expects numbers, got '" + s + "'");
+        out.push_back(v);
+    }
+    return out;
+}
+
 float Args::getFloat(const std::string& opt, float fallback) const {
     if (!has(opt)) return fallback;
     const std::string s = get(opt);

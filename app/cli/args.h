@@ -22,6 +22,8 @@ public:
     const std::vector<std::string>& getAll(const std::string& opt) const;
     int getInt(const std::string& opt, int fallback) const;
     float getFloat(const std::string& opt, float fallback) const;
+    /// All values of a multi-value option as numbers (e.g. --rotate-deg X Y Z).
+    std::vector<float> getFloats(const std::string& opt) const;
     bool helpRequested() const { return help_; }
 
 private:

@@ -29,14 +29,8 @@ int runConvert(const std::vector<std::string>& argv) {
     EnvMapFile file = readEnvMap(in, faceRes);
     CubeMap map = std::move(file.map);
     if (args.has("--rotate-deg")) {
-        const auto& r = args.getAll("--rotate-deg");
-        Vec3 deg;
-        for (int k = 0; k < 3; ++k) {
-            char* end = nullptr;
-            deg[k] = std::strtof(r[size_t(k)].c_str(), &end);
-            if (*end != '\0') throw Error("convert", "--rotate-deg expects three numbers, got '" + r[size_t(k)] + "'");
-        }
-        map = rotate(map, eulerXyzDegrees(deg));
+        const std::vector<float> r = args.getFloats("--rotate-deg");
+        map = rotate(map, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));
     }
     const int height = args.getInt("--height", to == "latlong" && file.layout == EnvmapLayout::LatLong ? file.height : 0);
     writeEnvMap(out, map, to == "cube" ? EnvmapLayout::Cube : EnvmapLayout::LatLong, height);

@@ -8,9 +8,13 @@ namespace envy::cli {
 // static link can never silently drop one.
 int runConvert(const std::vector<std::string>& args);
 int runInfo(const std::vector<std::string>& args);
+int runPrecompute(const std::vector<std::string>& args);
+int runRender(const std::vector<std::string>& args);
 
 namespace {
 const Command kCommands[] = {
+    {"precompute", "precompute SCENE [--cache DIR]", runPrecompute},
+    {"render", "render SCENE --env MAP [--out DIR]", runRender},
     {"convert", "convert IN OUT [--to latlong|cube] [--face-res N] [--rotate-deg X Y Z]", runConvert},
     {"info", "info FILE", runInfo},
 };

@@ -1,0 +1,97 @@
+// envylight precompute SCENE [--cache DIR]
+// envylight render SCENE --env MAP [--out DIR] [--cache DIR] [--env-rotate-deg X Y Z] [display options]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/cli/args.h"
+#include "app/cli/display_options.h"
+#include "core/envmap/convert.h"
+#include "core/envmap/envmap_io.h"
+#include "core/image/exr_io.h"
+#include "core/image/png_io.h"
+#include "core/scene/scene_loader.h"
+#include "core/transport/render_exact.h"
+#include "core/transport/transport_cache.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+
+namespace envy::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Opens (or builds) the scene's transport, printing what happened and how long it took.
+std::shared_ptr<TransportCache> transportFor(const Scene& scene, const std::string& cacheDir) {
+    const auto start = Clock::now();
+    bool built = false;
+    std::string warning;
+    auto cache = TransportCache::openOrBuild(scene, cacheDir, terminalProgress("precompute"), &built, &warning);
+    if (!warning.empty()) std::fprintf(stderr, "envylight: warning: %s\n", warning.c_str());
+    std::printf("%s transport %s in %.2f s (%d×%d pixels, light 6×%d², %d spp)\n", built ? "computed" : "loaded",
+                cache->path().c_str(), secondsSince(start), cache->width(), cache->height(), cache->lightFaceRes(),
+                scene.transport.samplesPerPixel);
+    return cache;
+}
+
+}  // namespace
+
+int runPrecompute(const std::vector<std::string>& argv) {
+    Args args("precompute", argv, {{"--cache", 1}}, {});
+    if (args.helpRequested()) {
+        std::puts("usage: envylight precompute SCENE [--cache DIR]\n"
+                  "Traces the scene's light transport (Embree) and stores it in the cache folder\n"
+                  "(default: $ENVY_CACHE_DIR, else $XDG_CACHE_HOME/envylight, else ~/.cache/envylight).\n"
+                  "A valid cache is reused; a stale or corrupt one is rebuilt with a warning.");
+        return 0;
+    }
+    args.requirePositional({"SCENE"});
+    const Scene scene = loadScene(args.positional()[0]);
+    transportFor(scene, args.get("--cache"));
+    return 0;
+}
+
+int runRender(const std::vector<std::string>& argv) {
+    Args args("render", argv, withDisplayOptions({{"--env", 1}, {"--out", 1}, {"--cache", 1}, {"--env-rotate-deg", 3},
+                                                  {"--name", 1}}),
+              {});
+    if (args.helpRequested()) {
+        std::printf("usage: envylight render SCENE --env MAP [--out DIR] [--cache DIR] [--name NAME]\n"
+                    "                        [--env-rotate-deg X Y Z] [display options]\n"
+                    "Renders the scene lit by MAP exactly (B = T·L over the stored transport) and writes\n"
+                    "DIR/NAME.exr (linear radiance) and DIR/NAME.png (through OpenColorIO).\n"
+                    "Defaults: --out out/render, --name the scene file's stem.\n%s",
+                    displayOptionHelp());
+        return 0;
+    }
+    args.requirePositional({"SCENE"});
+    if (!args.has("--env")) throw Error("render", "--env MAP is required (an EXR or .hdr environment map)");
+    const std::string scenePath = args.positional()[0];
+    const DisplayTransform display(displaySettingsFrom(args));  // fail early on bad display options
+    const Scene scene = loadScene(scenePath);
+    const int n = scene.transport.lightFaceRes;
+    CubeMap env = loadEnvMap(args.get("--env"), std::max(128, n));
+    if (args.has("--env-rotate-deg")) {
+        const std::vector<float> r = args.getFloats("--env-rotate-deg");
+        env = rotate(env, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));
+    }
+    auto transport = transportFor(scene, args.get("--cache"));
+
+    const auto start = Clock::now();
+    const ImageRgb image = renderExact(*transport, env, terminalProgress("render"));
+    const double renderSeconds = secondsSince(start);
+
+    const std::string outDir = args.get("--out", "out/render");
+    std::filesystem::create_directories(outDir);
+    const std::string name = args.get("--name", std::filesystem::path(scenePath).stem().stem().string());
+    const std::string exr = outDir + "/" + name + ".exr", png = outDir + "/" + name + ".png";
+    writeExr(exr, image, EnvmapLayout::None, ExrPixelType::Float);
+    writePng(png, image, display);
+    std::printf("rendered %d×%d exactly (T·L) in %.3f s\nwrote %s\nwrote %s (%s / %s)\n", image.width, image.height,
+                renderSeconds, exr.c_str(), png.c_str(), display.display().c_str(), display.view().c_str());
+    return 0;
+}
+
+}  // namespace envy::cli
