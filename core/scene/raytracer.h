@@ -27,15 +27,18 @@ struct Ray {
 
 /// How the rays of one occludedStream() call relate, for Embree's traversal choice.
 enum class StreamHint {
-    Coherent,    ///< similar origins or directions (e.g. one point towards all texels)
-    Incoherent,  ///< unrelated rays
+    Coherent,    ///< similar origins *and* directions (camera-ray-like bundles)
+    Incoherent,  ///< spread directions, e.g. one point towards every light texel
 };
 
 /// Owns an Embree device and a committed BVH of the scene's triangles. Thread-safe
 /// for queries after construction.
 class RayTracer {
 public:
+    /// Builds the BVH. \p scene is referenced, not copied: it must outlive the tracer.
     explicit RayTracer(const Scene& scene);
+    /// A temporary scene would dangle: keep the Scene in a variable first.
+    explicit RayTracer(Scene&&) = delete;
     ~RayTracer();
     RayTracer(const RayTracer&) = delete;
     RayTracer& operator=(const RayTracer&) = delete;
@@ -44,7 +47,8 @@ public:
     bool occluded(const Ray& ray) const;
     /// Occlusion of many rays at once through Embree's stream API (rtcOccluded1M);
     /// out[i] = 1 if ray i is blocked, else 0. Fastest path for transport precompute.
-    /// Uses StreamHint::Coherent. Any number of rays; \p out needs at least rays.size().
+    /// Uses StreamHint::Incoherent (fastest for one point towards all cube texels, as
+    /// measured). Any number of rays; \p out needs at least rays.size() entries.
     void occludedStream(std::span<const Ray> rays, std::span<uint8_t> out) const;
     /// As above with an explicit coherence hint (RTC_INTERSECT_CONTEXT_FLAG_*).
     void occludedStream(std::span<const Ray> rays, std::span<uint8_t> out, StreamHint hint) const;

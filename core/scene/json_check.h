@@ -1,0 +1,93 @@
+#pragma once
+/// \file Checked access to a parsed JSON document, for loaders that report every problem
+/// as "FILE: /json/pointer: what" (unknown keys with a did-you-mean, wrong types, values
+/// out of range). Used by the scene loader; independent of the scene format.
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/util/math.h"
+
+namespace envy {
+
+/// Levenshtein distance (insertions, deletions, substitutions), for did-you-mean hints.
+size_t editDistance(std::string_view a, std::string_view b);
+
+/// The closest of \p candidates to \p word if it is close enough to be a likely typo.
+std::optional<std::string> closestMatch(std::string_view word, std::span<const std::string_view> candidates);
+inline std::optional<std::string> closestMatch(std::string_view word,
+                                               std::initializer_list<std::string_view> candidates) {
+    return closestMatch(word, std::span<const std::string_view>(candidates.begin(), candidates.size()));
+}
+
+/// "file:line:col" of byte offset \p byte (0-based) in \p text; lines and columns 1-based.
+std::string lineColumnOf(const std::string& file, const std::string& text, size_t byte);
+
+/// A JSON value together with where it is: the file and its JSON pointer ("" = root).
+class JsonField {
+public:
+    JsonField(const nlohmann::json& value, std::string file, std::string pointer = "")
+        : v_(value), file_(std::move(file)), ptr_(std::move(pointer)) {}
+
+    const nlohmann::json& value() const { return v_; }
+    const std::string& file() const { return file_; }
+    /// The JSON pointer, "/" for the root.
+    std::string pointer() const { return ptr_.empty() ? "/" : ptr_; }
+
+    /// Throws envy::Error("FILE: POINTER", what).
+    [[noreturn]] void fail(const std::string& what) const;
+
+    bool has(const char* key) const { return v_.contains(key); }
+    /// The member \p key (which must exist).
+    JsonField operator[](const char* key) const;
+    /// Element \p i of an array.
+    JsonField at(size_t i) const;
+
+    /// Fails unless the value is an object whose keys are all in \p allowed; an unknown
+    /// key is reported at its own pointer with the closest allowed key as a hint.
+    void requireObject(std::span<const std::string_view> allowed) const;
+    void requireObject(std::initializer_list<std::string_view> allowed) const {
+        requireObject(std::span<const std::string_view>(allowed.begin(), allowed.size()));
+    }
+    /// Fails unless the value is an array (of \p minSize elements or more).
+    void requireArray(size_t minSize = 0) const;
+
+    std::string asString() const;
+    double asNumber() const;
+    /// An integer (a float with an integral value such as 256.0 is accepted).
+    long long asInteger() const;
+    bool asBool() const;
+    /// A three-number array.
+    Vec3 asVec3() const;
+    /// A number (all three components equal) or a three-number array.
+    Vec3 asScalarOrVec3() const;
+
+    /// Member \p key as a number in [lo, hi], or \p fallback if absent.
+    double number(const char* key, double fallback, double lo, double hi) const;
+    /// Member \p key as a number in [lo, hi]; fails if absent.
+    double requiredNumber(const char* key, double lo, double hi) const;
+    /// Member \p key as an integer in [lo, hi], or \p fallback if absent.
+    long long integer(const char* key, long long fallback, long long lo, long long hi) const;
+    /// Member \p key as a three-number array, or \p fallback if absent.
+    Vec3 vec3(const char* key, const Vec3& fallback) const;
+    /// Member \p key as a three-number array; fails if absent.
+    Vec3 requiredVec3(const char* key) const;
+    /// Member \p key as a string; fails if absent.
+    std::string requiredString(const char* key) const;
+
+private:
+    const nlohmann::json& v_;
+    std::string file_;
+    std::string ptr_;
+};
+
+/// A number as people write it: "1.5", "1e-06", "300" (six significant digits).
+std::string formatNumber(double v);
+
+/// "an object", "a string", "the number 3"… for "expected X, found Y" messages.
+std::string describeJson(const nlohmann::json& v);
+
+}  // namespace envy

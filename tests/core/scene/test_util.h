@@ -1,0 +1,47 @@
+#pragma once
+/// \file Helpers shared by the scene tests: scratch files and sample-data paths.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace envy::test {
+
+/// A scratch folder removed at the end of the test.
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        std::string name =
+            std::string("envy-scene-") + (info ? info->name() : "x") + "-" + std::to_string(::getpid());
+        path_ = std::filesystem::temp_directory_path() / name;
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    /// Writes \p text to \p name inside the folder; returns its path.
+    std::string write(const std::string& name, const std::string& text) const {
+        const auto p = path_ / name;
+        std::filesystem::create_directories(p.parent_path());
+        std::ofstream(p, std::ios::binary) << text;
+        return p.string();
+    }
+    std::string file(const std::string& name) const { return (path_ / name).string(); }
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+/// Path of a sample mesh, or "" when the sample data is not installed.
+inline std::string sampleMesh(const std::string& name) {
+    const std::string p = std::string(ENVY_SAMPLES_DIR) + "/meshes/" + name;
+    return std::filesystem::exists(p) ? p : std::string();
+}
+
+}  // namespace envy::test
