@@ -1,6 +1,9 @@
 #include "app/cli/args.h"
 
 #include <algorithm>
+#include <cctype>
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 
 #include "core/util/error.h"
@@ -58,7 +61,8 @@ int Args::getInt(const std::string& opt, int fallback) const {
     const std::string s = get(opt);
     char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);
-    if (s.empty() || *end != '\0') throw Error(command_, "option " + opt + " expects an integer, got '" + s + "'");
+    if (s.empty() || *end != '\0' || v < INT_MIN || v > INT_MAX)
+        throw Error(command_, "option " + opt + " expects an integer, got '" + s + "'");
     return int(v);
 }
 
@@ -67,7 +71,8 @@ std::vector<float> Args::getFloats(const std::string& opt) const {
     for (const std::string& s : getAll(opt)) {
         char* end = nullptr;
         const float v = std::strtof(s.c_str(), &end);
-        if (s.empty() || *end != '\0') throw Error(command_, "option " + opt + " expects numbers, got '" + s + "'");
+        if (s.empty() || *end != '\0' || !std::isfinite(v))
+            throw Error(command_, "option " + opt + " expects finite numbers, got '" + s + "'");
         out.push_back(v);
     }
     return out;
@@ -78,7 +83,8 @@ float Args::getFloat(const std::string& opt, float fallback) const {
     const std::string s = get(opt);
     char* end = nullptr;
     const float v = std::strtof(s.c_str(), &end);
-    if (s.empty() || *end != '\0') throw Error(command_, "option " + opt + " expects a number, got '" + s + "'");
+    if (s.empty() || *end != '\0' || !std::isfinite(v))
+        throw Error(command_, "option " + opt + " expects a finite number, got '" + s + "'");
     return v;
 }
 

@@ -1,5 +1,6 @@
 // envylight convert IN OUT [--to latlong|cube] [--face-res N] [--height H] [--rotate-deg X Y Z]
 #include <chrono>
+#include <cctype>
 #include <cstdio>
 
 #include "app/cli/args.h"
@@ -25,7 +26,15 @@ int runConvert(const std::vector<std::string>& argv) {
     if (to != "latlong" && to != "cube")
         throw Error("convert", "--to must be 'latlong' or 'cube', got '" + to + "'");
     const int faceRes = args.getInt("--face-res", 0);
-    if (args.has("--face-res") && faceRes <= 0) throw Error("convert", "--face-res must be positive");
+    if (args.has("--face-res") && (faceRes <= 0 || faceRes > 8192))
+        throw Error("convert", "--face-res must be between 1 and 8192, got " + std::to_string(faceRes));
+    if (args.has("--height") && (args.getInt("--height", 0) <= 0 || args.getInt("--height", 0) > 16384))
+        throw Error("convert", "--height must be between 1 and 16384, got " + args.get("--height"));
+    {
+        std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
+        for (char& c : ext) c = char(std::tolower((unsigned char)c));
+        if (ext != ".exr") throw Error(out, "convert writes OpenEXR files; name the output .exr");
+    }
     EnvMapFile file = readEnvMap(in, faceRes);
     CubeMap map = std::move(file.map);
     if (args.has("--rotate-deg")) {

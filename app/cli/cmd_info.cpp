@@ -89,8 +89,8 @@ void infoScene(const std::string& path) {
 
 void infoCache(const std::string& path) {
     const TransportCacheInfo i = probeCache(path, true);
-    std::printf("%s: envylight transport cache\n", path.c_str());
     if (!i.readable) throw Error(path, i.problem.empty() ? "unreadable transport cache" : i.problem);
+    std::printf("%s: envylight transport cache\n", path.c_str());
     std::printf("  format:      version %u%s\n", i.formatVersion, i.stale ? " (stale: another version)" : "");
     std::printf("  key:         %s (scene %s)\n", hex64(i.key).c_str(), hex64(i.sceneHash).c_str());
     std::printf("  transport:   %d×%d pixels, light 6×%d², %d samples per pixel\n", i.width, i.height, i.lightFaceRes,

@@ -11,6 +11,7 @@
 #include "core/image/exr_io.h"
 #include "core/image/png_io.h"
 #include "core/scene/scene_loader.h"
+#include "core/transport/background.h"
 #include "core/transport/render_exact.h"
 #include "core/transport/transport_cache.h"
 #include "core/util/error.h"
@@ -36,6 +37,17 @@ std::shared_ptr<TransportCache> transportFor(const Scene& scene, const std::stri
     return cache;
 }
 
+/// "graphs/scenes/bunny.scene.json" → "bunny": the file name less ".scene.json" or ".json".
+std::string sceneStem(const std::string& path) {
+    std::string name = std::filesystem::path(path).filename().string();
+    for (const char* suffix : {".scene.json", ".json"}) {
+        const std::string s = suffix;
+        if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
+            return name.substr(0, name.size() - s.size());
+    }
+    return name;
+}
+
 }  // namespace
 
 int runPrecompute(const std::vector<std::string>& argv) {
@@ -55,24 +67,38 @@ int runPrecompute(const std::vector<std::string>& argv) {
 
 int runRender(const std::vector<std::string>& argv) {
     Args args("render", argv, withDisplayOptions({{"--env", 1}, {"--out", 1}, {"--cache", 1}, {"--env-rotate-deg", 3},
-                                                  {"--name", 1}}),
+                                                  {"--name", 1}, {"--background", 1}}),
               {});
     if (args.helpRequested()) {
         std::printf("usage: envylight render SCENE --env MAP [--out DIR] [--cache DIR] [--name NAME]\n"
-                    "                        [--env-rotate-deg X Y Z] [display options]\n"
+                    "                        [--env-rotate-deg X Y Z] [--background sharp|light]\n"
+                    "                        [display options]\n"
                     "Renders the scene lit by MAP exactly (B = T·L over the stored transport) and writes\n"
                     "DIR/NAME.exr (linear radiance) and DIR/NAME.png (through OpenColorIO).\n"
-                    "Defaults: --out out/render, --name the scene file's stem.\n%s",
+                    "Defaults: --out out/render, --name the scene file's stem. --background sharp\n"
+                    "(default) shows the map behind the scene at its own resolution; light shows it\n"
+                    "as the transport sees it (at the light resolution).\n%s",
                     displayOptionHelp());
         return 0;
     }
     args.requirePositional({"SCENE"});
     if (!args.has("--env")) throw Error("render", "--env MAP is required (an EXR or .hdr environment map)");
     const std::string scenePath = args.positional()[0];
+    const std::string background = args.get("--background", "sharp");
+    if (background != "sharp" && background != "light")
+        throw Error("render", "--background must be 'sharp' or 'light', got '" + background + "'");
     const DisplayTransform display(displaySettingsFrom(args));  // fail early on bad display options
+    const std::string outDir = args.get("--out", "out/render");
+    {
+        std::error_code ec;
+        std::filesystem::create_directories(outDir, ec);
+        if (ec) throw Error(outDir, "cannot create the output directory (" + ec.message() + ")");
+    }
     const Scene scene = loadScene(scenePath);
     const int n = scene.transport.lightFaceRes;
-    CubeMap env = loadEnvMap(args.get("--env"), std::max(128, n));
+    // The file's own resolution: the light is box-filtered from it, the background drawn from it.
+    CubeMap env = loadEnvMap(args.get("--env"));
+    if (env.faceRes() < n) env = resample(env, n);
     if (args.has("--env-rotate-deg")) {
         const std::vector<float> r = args.getFloats("--env-rotate-deg");
         env = rotate(env, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));
@@ -80,12 +106,11 @@ int runRender(const std::vector<std::string>& argv) {
     auto transport = transportFor(scene, args.get("--cache"));
 
     const auto start = Clock::now();
-    const ImageRgb image = renderExact(*transport, env, terminalProgress("render"));
+    ImageRgb image = renderExact(*transport, env, terminalProgress("render"));
+    if (background == "sharp") drawSharpBackground(image, *transport, scene.camera, env);
     const double renderSeconds = secondsSince(start);
 
-    const std::string outDir = args.get("--out", "out/render");
-    std::filesystem::create_directories(outDir);
-    const std::string name = args.get("--name", std::filesystem::path(scenePath).stem().stem().string());
+    const std::string name = args.get("--name", sceneStem(scenePath));
     const std::string exr = outDir + "/" + name + ".exr", png = outDir + "/" + name + ".png";
     writeExr(exr, image, EnvmapLayout::None, ExrPixelType::Float);
     writePng(png, image, display);
