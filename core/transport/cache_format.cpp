@@ -62,14 +62,15 @@ std::array<uint8_t, kHeaderBytes> encodeHeader(const Header& h) {
 
 std::string decodeHeader(const uint8_t* p, Header* h, bool* stale) {
     *stale = false;
-    if (std::memcmp(p, kMagic.data(), kMagic.size()) != 0) return "not an envyLight transport cache (bad magic)";
+    if (std::memcmp(p, kMagic.data(), kMagic.size()) != 0)
+        return "not an envyLight transport cache (bad magic)";
     if (get<uint64_t>(p, kHeaderHashOffset) != hashBytes(p, kHeaderHashOffset))
         return "header checksum mismatch (the file is corrupt)";
     h->formatVersion = get<uint32_t>(p, 8);
     if (h->formatVersion != TransportCache::kFormatVersion) {
         *stale = true;
-        return "written in cache format version " + std::to_string(h->formatVersion) + ", this build uses version " +
-               std::to_string(TransportCache::kFormatVersion);
+        return "written in cache format version " + std::to_string(h->formatVersion) +
+               ", this build uses version " + std::to_string(TransportCache::kFormatVersion);
     }
     h->key = get<uint64_t>(p, 16);
     h->sceneHash = get<uint64_t>(p, 24);

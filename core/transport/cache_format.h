@@ -29,24 +29,24 @@ constexpr uint32_t kEncodingHalfRgb = 1;  ///< rows are IEEE half RGB, times val
 
 /// Header fields, at the offsets given in the comments.
 struct Header {
-    uint32_t formatVersion = 0;    // 8   (magic at 0, header size at 12)
-    uint64_t key = 0;              // 16  TransportCache::keyFor(scene)
-    uint64_t sceneHash = 0;        // 24  Scene::contentHash()
-    uint32_t width = 0;            // 32
-    uint32_t height = 0;           // 36
-    uint32_t lightFaceRes = 0;     // 40
-    uint32_t samplesPerPixel = 0;  // 44
-    uint32_t encoding = 0;         // 48
-    float valueScale = 0;          // 52  stored value = T·valueScale
-    uint64_t rowBytes = 0;         // 56
-    uint64_t tableOffset = 0;      // 64
-    uint64_t tableHash = 0;        // 72
-    uint64_t pixelsOffset = 0;     // 80
-    uint64_t pixelsHash = 0;       // 88
-    uint64_t rowsOffset = 0;       // 96
-    uint64_t fileBytes = 0;        // 104
-    double precomputeSeconds = 0;  // 112
-    uint64_t occlusionRays = 0;    // 120
+    uint32_t formatVersion = 0;      // 8   (magic at 0, header size at 12)
+    uint64_t key = 0;                // 16  TransportCache::keyFor(scene)
+    uint64_t sceneHash = 0;          // 24  Scene::contentHash()
+    uint32_t width = 0;              // 32
+    uint32_t height = 0;             // 36
+    uint32_t lightFaceRes = 0;       // 40
+    uint32_t samplesPerPixel = 0;    // 44
+    uint32_t encoding = 0;           // 48
+    float valueScale = 0;            // 52  stored value = T·valueScale
+    uint64_t rowBytes = 0;           // 56
+    uint64_t tableOffset = 0;        // 64
+    uint64_t tableHash = 0;          // 72
+    uint64_t pixelsOffset = 0;       // 80
+    uint64_t pixelsHash = 0;         // 88
+    uint64_t rowsOffset = 0;         // 96
+    uint64_t fileBytes = 0;          // 104
+    double precomputeSeconds = 0;    // 112
+    uint64_t occlusionRays = 0;      // 120
     int64_t createdUnixSeconds = 0;  // 128
     // 136: pixel record size (u32); 140..247 zero; 248: hashBytes(header[0, 248))
 

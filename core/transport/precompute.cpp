@@ -28,8 +28,8 @@ inline float unit(uint64_t h) { return float(h >> 40) * (1.0f / 16777216.0f); }
 
 std::string sceneWhere(const Scene& s) { return s.path.empty() ? std::string("scene") : s.path; }
 
-/// Rays traced per occludedStream() call: enough for Embree to form full packets, few
-/// enough to stay in cache.
+/// Rays traced per occludedStream() call: enough to amortise the call, few enough for the
+/// rays and their bookkeeping to stay in the L2 cache.
 constexpr size_t kRayChunk = 4096;
 
 /// One sub-sample that hit the scene: its terms are terms[begin, end).
@@ -42,11 +42,13 @@ struct Segment {
 
 /// Per-thread scratch, reused from pixel to pixel (no allocation once warm).
 struct Worker {
-    explicit Worker(int n) : integrator(n), rays(kRayChunk), rayTarget(kRayChunk), rayValue(kRayChunk), occluded(kRayChunk) {}
+    explicit Worker(int n)
+        : integrator(n), rays(kRayChunk), rayTarget(kRayChunk), rayValue(kRayChunk), occluded(kRayChunk) {}
     TexelIntegrator integrator;
     std::vector<TexelTerm> terms;
     std::vector<Segment> segments;
     std::vector<size_t> cursors;
+    std::vector<uint32_t> nextTexel;
     std::vector<Ray> rays;
     std::vector<size_t> rayTarget;  ///< index into rows
     std::vector<Rgb> rayValue;
@@ -66,7 +68,8 @@ Vec2 subpixelPosition(int x, int y, int s, int spp) {
     if (spp <= 1) return Vec2(float(x) + 0.5f, float(y) + 0.5f);
     const int k = std::max(1, int(std::lround(std::sqrt(double(spp)))));
     const int sx = s % k, sy = (s / k) % k;
-    const uint64_t h = mix64((uint64_t(uint32_t(y)) << 32 | uint32_t(x)) ^ mix64(uint64_t(s) + 0x9E3779B97F4A7C15ull));
+    const uint64_t h =
+        mix64((uint64_t(uint32_t(y)) << 32 | uint32_t(x)) ^ mix64(uint64_t(s) + 0x9E3779B97F4A7C15ull));
     const float jx = unit(h), jy = unit(mix64(h));
     return Vec2(float(x) + (float(sx) + jx) / float(k), float(y) + (float(sy) + jy) / float(k));
 }
@@ -75,14 +78,15 @@ void validateTransportSettings(const Scene& scene) {
     const std::string where = sceneWhere(scene);
     const TransportSettings& t = scene.transport;
     if (t.lightFaceRes < 1)
-        throw Error(where, "transport light_face_res must be at least 1, found " + std::to_string(t.lightFaceRes));
+        throw Error(where,
+                    "transport light_face_res must be at least 1, found " + std::to_string(t.lightFaceRes));
     const int k = int(std::lround(std::sqrt(double(std::max(t.samplesPerPixel, 0)))));
     if (t.samplesPerPixel < 1 || k * k != t.samplesPerPixel)
         throw Error(where, "transport samples_per_pixel must be a square number (1, 4, 9, …), found " +
                                std::to_string(t.samplesPerPixel));
     if (scene.camera.width < 1 || scene.camera.height < 1)
-        throw Error(where, "camera resolution must be positive, found " + std::to_string(scene.camera.width) + "×" +
-                               std::to_string(scene.camera.height));
+        throw Error(where, "camera resolution must be positive, found " + std::to_string(scene.camera.width) +
+                               "×" + std::to_string(scene.camera.height));
     if (uint64_t(scene.camera.width) * uint64_t(scene.camera.height) > uint64_t(UINT32_MAX))
         throw Error(where, "camera resolution is too large for the transport matrix");
 }
@@ -96,8 +100,9 @@ float rayOffset(const Bounds& bounds) {
     return std::max(1e-4f * extent, 64.0f * 1.2e-7f * std::max({far.x, far.y, far.z}));
 }
 
-PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer, std::span<PixelSample> pixels,
-                                    const RowBlockSink& sink, ProgressFn progress, const PrecomputeOptions& options) {
+PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
+                                    std::span<PixelSample> pixels, const RowBlockSink& sink,
+                                    ProgressFn progress, const PrecomputeOptions& options) {
     validateTransportSettings(scene);
     const auto start = std::chrono::steady_clock::now();
     const Camera& cam = scene.camera;
@@ -106,8 +111,8 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
     const uint32_t width = uint32_t(cam.width);
     const uint32_t pixelCount = width * uint32_t(cam.height);
     if (pixels.size() != pixelCount)
-        throw Error("precomputeTransport", "pixel buffer holds " + std::to_string(pixels.size()) + " samples for " +
-                                               std::to_string(pixelCount) + " pixels");
+        throw Error("precomputeTransport", "pixel buffer holds " + std::to_string(pixels.size()) +
+                                               " samples for " + std::to_string(pixelCount) + " pixels");
     const size_t texels = 6 * size_t(n) * size_t(n);
     const float weight = 1.0f / float(spp);
     const CubeMap lookup(n);  // texelIndexOf() for the view direction of misses
@@ -166,10 +171,10 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
     // Visibility of every term of the block. Rays go pixel by pixel, and within a pixel in
     // texel-major order: its sub-samples towards one texel, then the next texel. Those are
     // near-parallel rays from origins a fraction of a pixel apart, so consecutive rays walk
-    // the same BVH nodes. Measured on the demo scene (bunny + ground, N = 32), Embree's
-    // single-ray stream path is fastest on that order (~1.2-2× over a point's fan of
-    // directions, or over its packet path); wider groups (several pixels per texel) are
-    // slower: packets then span too much of the scene.
+    // the same BVH nodes. Measured on the demo scene (bunny + ground, N = 32): Embree's
+    // single-ray stream path is fastest on that order, ~1.5× a point's fan of directions
+    // and ~1.3× its own packet path on the same order; grouping several pixels per texel
+    // is slower (the rays then spread over too much of the scene).
     auto traceBlock = [&](Worker& w) {
         size_t pending = 0;
         auto flush = [&] {
@@ -183,22 +188,27 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
         };
         const size_t segs = w.segments.size();
         w.cursors.resize(segs);
+        w.nextTexel.resize(segs);
         for (size_t g0 = 0; g0 < segs;) {
             size_t g1 = g0 + 1;  // [g0, g1): the sub-samples of one pixel
             while (g1 < segs && w.segments[g1].rowBase == w.segments[g0].rowBase) ++g1;
+            // Each sub-sample's next texel, kept apart from its terms: the scan below tests
+            // it for every texel, and touches a term only when it is that texel's.
             uint32_t lo = UINT32_MAX, hi = 0;
             for (size_t i = g0; i < g1; ++i) {
                 w.cursors[i] = w.segments[i].begin;
-                lo = std::min(lo, w.terms[w.segments[i].begin].texel);
+                w.nextTexel[i] = w.terms[w.segments[i].begin].texel;
+                lo = std::min(lo, w.nextTexel[i]);
                 hi = std::max(hi, w.terms[w.segments[i].end - 1].texel);
             }
             const size_t rowBase = w.segments[g0].rowBase;
             for (uint32_t j = lo; j <= hi; ++j) {
                 for (size_t i = g0; i < g1; ++i) {
-                    size_t& c = w.cursors[i];
+                    if (w.nextTexel[i] != j) continue;
                     const Segment& seg = w.segments[i];
-                    if (c == seg.end || w.terms[c].texel != j) continue;
-                    const TexelTerm& t = w.terms[c++];
+                    size_t& c = w.cursors[i];
+                    const TexelTerm& t = w.terms[c];
+                    w.nextTexel[i] = ++c < seg.end ? w.terms[c].texel : UINT32_MAX;
                     w.rays[pending] = Ray{seg.origin, t.direction};
                     w.rayTarget[pending] = rowBase + j;
                     w.rayValue[pending] = seg.kd * t.diffuse + seg.ks * t.specular;

@@ -31,10 +31,10 @@ struct PrecomputeOptions {
 };
 
 struct PrecomputeStats {
-    double seconds = 0;           ///< wall-clock time of the whole precompute
-    uint64_t primaryRays = 0;     ///< camera rays (sub-samples and pixel centres)
-    uint64_t occlusionRays = 0;   ///< visibility rays
-    uint64_t hitSamples = 0;      ///< sub-samples that hit the scene
+    double seconds = 0;          ///< wall-clock time of the whole precompute
+    uint64_t primaryRays = 0;    ///< camera rays (sub-samples and pixel centres)
+    uint64_t occlusionRays = 0;  ///< visibility rays
+    uint64_t hitSamples = 0;     ///< sub-samples that hit the scene
     /// Visibility rays per second of wall-clock time, everything included.
     double raysPerSecond() const { return seconds > 0 ? double(occlusionRays) / seconds : 0.0; }
 };
@@ -65,9 +65,9 @@ float rayOffset(const Bounds& bounds);
 /// \p sink. Memory use is a few blocks of rows per thread, whatever the image size.
 /// Parallel over blocks (TBB). \p progress may cancel: envy::Cancelled is thrown and
 /// blocks already handed to the sink stay handed.
-PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer, std::span<PixelSample> pixels,
-                                    const RowBlockSink& sink, ProgressFn progress = {},
-                                    const PrecomputeOptions& options = {});
+PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
+                                    std::span<PixelSample> pixels, const RowBlockSink& sink,
+                                    ProgressFn progress = {}, const PrecomputeOptions& options = {});
 
 /// The whole matrix in memory (float): for tests and small scenes. Its key() is
 /// transportKey(scene).

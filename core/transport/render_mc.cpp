@@ -53,7 +53,8 @@ public:
         prob_.resize(count, 0.0f);
         for (size_t j = 0; j < count; ++j) {
             const Rgb& l = map[j];
-            const double w = double(std::max({std::abs(l.r), std::abs(l.g), std::abs(l.b)})) * map.solidAngle(j);
+            const double w =
+                double(std::max({std::abs(l.r), std::abs(l.g), std::abs(l.b)})) * map.solidAngle(j);
             cdf_[j + 1] = cdf_[j] + w;
         }
         total_ = cdf_.back();
@@ -109,7 +110,8 @@ MonteCarloImage renderMonteCarlo(const Scene& scene, const RayTracer& tracer, co
         throw Error("renderMonteCarlo", "samples per sub-pixel must be positive, found " +
                                             std::to_string(options.samplesPerSubpixel));
     const Camera& cam = scene.camera;
-    const int subpixels = options.subpixelSamples > 0 ? options.subpixelSamples : scene.transport.samplesPerPixel;
+    const int subpixels =
+        options.subpixelSamples > 0 ? options.subpixelSamples : scene.transport.samplesPerPixel;
     if (subpixels < 1) throw Error("renderMonteCarlo", "sub-pixel sample count must be positive");
     const int spp = options.samplesPerSubpixel;
     const EnvSampler env(light);
@@ -183,7 +185,8 @@ MonteCarloImage renderMonteCarlo(const Scene& scene, const RayTracer& tracer, co
                         w = ca * mirror + sa * (std::cos(phi) * mt + std::sin(phi) * mb);
                     } else {
                         const float r = std::sqrt(u2);
-                        w = std::sqrt(std::max(0.0f, 1.0f - u2)) * ns + r * (std::cos(phi) * nt + std::sin(phi) * nb);
+                        w = std::sqrt(std::max(0.0f, 1.0f - u2)) * ns +
+                            r * (std::cos(phi) * nt + std::sin(phi) * nb);
                     }
                     w = glm::normalize(w);
                     const float pl = env.usable() ? env.pdf(w) : 0.0f;

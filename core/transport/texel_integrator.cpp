@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,12 +17,18 @@ namespace {
 template <class V, class T>
 inline V faceDirection(int face, T a, T b) {
     switch (face) {
-        case 0: return V(1, a, b);
-        case 1: return V(-1, a, b);
-        case 2: return V(a, 1, b);
-        case 3: return V(a, -1, b);
-        case 4: return V(a, b, 1);
-        default: return V(a, b, -1);
+        case 0:
+            return V(1, a, b);
+        case 1:
+            return V(-1, a, b);
+        case 2:
+            return V(a, 1, b);
+        case 3:
+            return V(a, -1, b);
+        case 4:
+            return V(a, b, 1);
+        default:
+            return V(a, b, -1);
     }
 }
 
@@ -36,10 +43,20 @@ DVec3 sphericalPolygonFirstMoment(std::span<const DVec3> v) {
     // hemisphere the moment points into the polygon.
     DVec3 w(0), mean(0);
     const size_t n = v.size();
+    std::array<DVec3, 8> small;
+    std::vector<DVec3> large;
+    DVec3* u = small.data();
+    if (n > small.size()) {
+        large.resize(n);
+        u = large.data();
+    }
     for (size_t i = 0; i < n; ++i) {
-        const DVec3 a = glm::normalize(v[i]);
-        const DVec3 b = glm::normalize(v[(i + 1) % n]);
-        mean += a;
+        u[i] = glm::normalize(v[i]);
+        mean += u[i];
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const DVec3& a = u[i];
+        const DVec3& b = u[(i + 1) % n];
         const DVec3 c = glm::cross(a, b);
         const double len = glm::length(c);
         if (len <= 0.0) continue;
@@ -78,6 +95,14 @@ const TexelTables& TexelTables::of(int n) {
     t->centres = geo.directions;
     t->solidAngles = geo.solidAngles;
     t->corners.resize(count);
+    t->centreX.resize(count);
+    t->centreY.resize(count);
+    t->centreZ.resize(count);
+    for (size_t k = 0; k < count; ++k) {
+        t->centreX[k] = t->centres[k].x;
+        t->centreY[k] = t->centres[k].y;
+        t->centreZ[k] = t->centres[k].z;
+    }
     t->sinRadius.resize(count);
     t->cosRadius.resize(count);
     t->firstMoments.resize(count);
@@ -88,8 +113,9 @@ const TexelTables& TexelTables::of(int n) {
             for (int i = 0; i < n; ++i) {
                 const size_t k = (size_t(f) * size_t(n) + size_t(j)) * size_t(n) + size_t(i);
                 const double a0 = -1 + i * step, b0 = -1 + j * step, a1 = a0 + step, b1 = b0 + step;
-                const std::array<DVec3, 4> c = {faceDirection<DVec3>(f, a0, b0), faceDirection<DVec3>(f, a1, b0),
-                                                faceDirection<DVec3>(f, a1, b1), faceDirection<DVec3>(f, a0, b1)};
+                const std::array<DVec3, 4> c = {
+                    faceDirection<DVec3>(f, a0, b0), faceDirection<DVec3>(f, a1, b0),
+                    faceDirection<DVec3>(f, a1, b1), faceDirection<DVec3>(f, a0, b1)};
                 double minCos = 1.0;
                 const DVec3 centre = glm::normalize(faceDirection<DVec3>(f, a0 + step / 2, b0 + step / 2));
                 for (int q = 0; q < 4; ++q) {
@@ -113,7 +139,7 @@ TexelIntegrator::TexelIntegrator(int lightFaceRes) : tables_(TexelTables::of(lig
 
 float TexelIntegrator::specularIntegral(uint32_t texel, int k, const ShadingPoint& p, const Vec3& mirror,
                                         bool clipped) const {
-    const float e = p.material.exponent;
+    const float e = std::max(p.material.exponent, 0.0f);
     const float norm = (e + 2.0f) / (2.0f * kPi);  // Material::eval's lobe normalisation
     const Vec3& ns = p.shadingNormal;
     if (k == 1 && !clipped) {
@@ -179,13 +205,52 @@ void TexelIntegrator::integrate(const ShadingPoint& p, std::vector<TexelTerm>& o
 
     const TexelTables& t = tables_;
     const size_t count = t.texelCount();
+    const bool flat = glm::dot(ns, ng) >= 1.0f - 1e-7f;  // flat shading: n_s = n_g
+    // Classify every texel against both horizons first, in a loop the compiler vectorises
+    // (structure-of-arrays centres): 0 wholly below one (T_j = 0, no ray), 1 wholly above
+    // both, 2 near a horizon.
+    classes_.resize(count);
+    {
+        const float *x = t.centreX.data(), *y = t.centreY.data(), *z = t.centreZ.data();
+        const float* r = t.sinRadius.data();
+        uint8_t* cls = classes_.data();
+        const float gx = ng.x, gy = ng.y, gz = ng.z, sx = ns.x, sy = ns.y, sz = ns.z;
+        // GCC vector extensions: eight texels at a time on any target.
+        using V8 = float __attribute__((vector_size(32)));
+        using I8 = int32_t __attribute__((vector_size(32)));
+        size_t j = 0;
+        for (; j + 8 <= count; j += 8) {
+            V8 vx, vy, vz, vr;
+            std::memcpy(&vx, x + j, sizeof vx);
+            std::memcpy(&vy, y + j, sizeof vy);
+            std::memcpy(&vz, z + j, sizeof vz);
+            std::memcpy(&vr, r + j, sizeof vr);
+            const V8 dg = gx * vx + gy * vy + gz * vz;
+            const V8 ds = sx * vx + sy * vy + sz * vz;
+            const I8 below = (dg <= -vr) | (ds <= -vr);  // lanes −1 (true) or 0
+            const I8 above = (dg >= vr) & (ds >= vr);
+            const I8 c = (2 + above) & ~below;  // 0, 1 or 2 as above
+            for (int k = 0; k < 8; ++k) cls[j + size_t(k)] = uint8_t(c[k]);
+        }
+        for (; j < count; ++j) {
+            const float dg = gx * x[j] + gy * y[j] + gz * z[j];
+            const float ds = sx * x[j] + sy * y[j] + sz * z[j];
+            const bool below = (dg <= -r[j]) | (ds <= -r[j]);
+            const bool above = (dg >= r[j]) & (ds >= r[j]);
+            cls[j] = below ? 0 : (above ? 1 : 2);
+        }
+    }
     std::array<DVec3, 6> polyA, polyB;
     for (size_t j = 0; j < count; ++j) {
+        const uint8_t cls = classes_[j];
+        if (cls == 0) continue;
         const Vec3& c = t.centres[j];
         const float sR = t.sinRadius[j];
-        const float dg = glm::dot(ng, c), ds = glm::dot(ns, c);
-        if (dg <= -sR || ds <= -sR) continue;  // wholly below a horizon: T_j = 0, no ray
-        bool aboveG = dg >= sR, aboveS = ds >= sR;
+        bool aboveG = cls == 1, aboveS = cls == 1;
+        if (cls == 2) {
+            aboveG = glm::dot(ng, c) >= sR;
+            aboveS = glm::dot(ns, c) >= sR;
+        }
         // Near a horizon decide exactly from the corners: the texel is a convex spherical
         // quadrilateral, so it is above (below) a plane iff its four corners are.
         const auto& corners = t.corners[j];
@@ -200,7 +265,10 @@ void TexelIntegrator::integrate(const ShadingPoint& p, std::vector<TexelTerm>& o
             return pos > 0;  // false: nothing strictly above
         };
         if (!aboveG && !side(ng, &aboveG)) continue;
-        if (!aboveS && !side(ns, &aboveS)) continue;
+        if (flat)
+            aboveS = aboveG;  // one horizon: clip once
+        else if (!aboveS && !side(ns, &aboveS))
+            continue;
         const bool clipped = !(aboveG && aboveS);
 
         TexelTerm term;
@@ -211,18 +279,19 @@ void TexelIntegrator::integrate(const ShadingPoint& p, std::vector<TexelTerm>& o
         } else {
             // Exact: clip the texel to both hemispheres and integrate the cosine in closed
             // form; trace visibility towards the clipped part's centroid, which lies inside it.
-            for (size_t q = 0; q < 4; ++q) polyA[q] = DVec3(corners[q]);
+            DVec3* poly = polyA.data();
+            DVec3* spare = polyB.data();
+            for (size_t q = 0; q < 4; ++q) poly[q] = DVec3(corners[q]);
             size_t nv = 4;
-            if (!aboveG) {
-                nv = clipToHemisphere(std::span<const DVec3>(polyA.data(), nv), DVec3(ng), polyB);
-                std::copy_n(polyB.begin(), nv, polyA.begin());
-            }
-            if (!aboveS && nv >= 3) {
-                nv = clipToHemisphere(std::span<const DVec3>(polyA.data(), nv), DVec3(ns), polyB);
-                std::copy_n(polyB.begin(), nv, polyA.begin());
-            }
+            auto clip = [&](const Vec3& nrm) {
+                nv = clipToHemisphere(std::span<const DVec3>(poly, nv), DVec3(nrm),
+                                      std::span<DVec3>(spare, 6));
+                std::swap(poly, spare);
+            };
+            if (!aboveG) clip(ng);
+            if (!aboveS && !flat && nv >= 3) clip(ns);
             if (nv < 3) continue;
-            const DVec3 w = sphericalPolygonFirstMoment(std::span<const DVec3>(polyA.data(), nv));
+            const DVec3 w = sphericalPolygonFirstMoment(std::span<const DVec3>(poly, nv));
             const double len = glm::length(w);
             // Slivers (a corner or an edge on the horizon) hold nothing measurable.
             if (!(len > 1e-9 * double(t.solidAngles[j]))) continue;
@@ -234,7 +303,8 @@ void TexelIntegrator::integrate(const ShadingPoint& p, std::vector<TexelTerm>& o
             const float rc = glm::dot(mirror, c);
             if (rc >= cosReach) {
                 const double side = t.sideAngles[j];
-                int k = int(std::ceil(side * std::max(kSubcellsPerSigma * double(sqrtE), 1.0 / kMaxNodeSpacing)));
+                int k =
+                    int(std::ceil(side * std::max(kSubcellsPerSigma * double(sqrtE), 1.0 / kMaxNodeSpacing)));
                 if (k > 1) k += k & 1;  // composite 2-point Gauss–Legendre: even counts
                 const bool kinked = clipped || std::abs(rc) < sR;  // a horizon or the lobe's edge
                 k = std::clamp(k, kinked ? kHorizonSubdivision : 1, kMaxSubdivision);

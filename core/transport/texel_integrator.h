@@ -18,10 +18,10 @@
 ///    is what makes a white furnace come out at the albedo at any light resolution.
 ///  - specular ks·(e+2)/(2π)·cosᵉα: Gauss–Legendre quadrature on k×k nodes of the texel,
 ///    k chosen per texel so that nodes are at most half the lobe's width (σ ≈ 1/√e) and
-///    0.12 rad apart;
-///    texels farther from the mirror direction than the lobe's 10⁻⁴ cut-off get nothing.
-///    Exponents up to the paper's 500 (and beyond) are therefore integrated without texel
-///    aliasing at any N.
+///    0.12 rad apart; texels farther from the mirror direction than the lobe's 10⁻⁴
+///    cut-off get nothing. Exponents up to the paper's 500 (and beyond) are therefore
+///    integrated without texel aliasing at any N (k is capped at 64, which covers e = 500
+///    down to N = 2, e = 10⁴ down to N ≈ 8).
 #include <array>
 #include <cstdint>
 #include <span>
@@ -34,13 +34,14 @@ namespace envy {
 /// Per-resolution tables of the light texels the integrator needs (built once, shared).
 struct TexelTables {
     int faceRes = 0;
-    std::vector<Vec3> centres;                ///< unit texel-centre directions (CubeGeometry's)
-    std::vector<std::array<Vec3, 4>> corners;  ///< unit corner directions, counter-clockwise in (a, b)
-    std::vector<float> sinRadius;             ///< sin of the largest centre–corner angle
-    std::vector<float> cosRadius;             ///< its cosine
-    std::vector<float> solidAngles;           ///< exact texel solid angles
-    std::vector<Vec3> firstMoments;           ///< W_j = ∫_texel ω dω (exact, Arvo's formula)
-    std::vector<float> sideAngles;            ///< √Ω_j, the texel's angular size
+    std::vector<Vec3> centres;                     ///< unit texel-centre directions (CubeGeometry's)
+    std::vector<float> centreX, centreY, centreZ;  ///< the same, as structure of arrays
+    std::vector<std::array<Vec3, 4>> corners;      ///< unit corner directions, counter-clockwise in (a, b)
+    std::vector<float> sinRadius;                  ///< sin of the largest centre–corner angle
+    std::vector<float> cosRadius;                  ///< its cosine
+    std::vector<float> solidAngles;                ///< exact texel solid angles
+    std::vector<Vec3> firstMoments;                ///< W_j = ∫_texel ω dω (exact, Arvo's formula)
+    std::vector<float> sideAngles;                 ///< √Ω_j, the texel's angular size
 
     size_t texelCount() const { return centres.size(); }
     static const TexelTables& of(int faceRes);
@@ -94,10 +95,12 @@ public:
     static constexpr int kHorizonSubdivision = 4;
 
 private:
-    float specularIntegral(uint32_t texel, int k, const ShadingPoint& p, const Vec3& mirror, bool clipped) const;
+    float specularIntegral(uint32_t texel, int k, const ShadingPoint& p, const Vec3& mirror,
+                           bool clipped) const;
 
     const TexelTables& tables_;
     std::vector<TexelTerm> scratch_;
+    std::vector<uint8_t> classes_;
 };
 
 /// ∫ ω dω over the spherical polygon whose vertices are the (not necessarily unit)

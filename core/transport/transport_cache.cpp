@@ -4,9 +4,8 @@
 #include <pwd.h>
 #include <signal.h>
 #include <sys/stat.h>
-#include <unistd.h>
-
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
@@ -28,6 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using cachefmt::Header;
+
+static_assert(sizeof(Rgb) == 3 * sizeof(float), "rows are read and written as packed float RGB");
 
 constexpr size_t kDefaultRowCacheBytes = size_t(64) << 20;
 constexpr size_t kIoBlockBytes = size_t(8) << 20;
@@ -78,7 +79,8 @@ private:
 inline uint64_t rowChecksum(const void* row, size_t bytes, uint32_t p) { return hashBytes(row, bytes, p); }
 
 std::string rowMismatch(uint32_t p) {
-    return "row " + std::to_string(p) + " does not match its checksum (the file is corrupt or changed on disk)";
+    return "row " + std::to_string(p) +
+           " does not match its checksum (the file is corrupt or changed on disk)";
 }
 
 /// Reads and checks everything but the rows. Returns the problem, or "" if none.
@@ -111,20 +113,26 @@ std::string inspect(int fd, TransportCacheInfo& info, std::vector<uint64_t>* che
     info.occlusionRays = h.occlusionRays;
     info.createdUnixSeconds = h.createdUnixSeconds;
     if (info.fileBytes < h.fileBytes)
-        return "truncated: " + std::to_string(info.fileBytes) + " of " + std::to_string(h.fileBytes) + " bytes";
+        return "truncated: " + std::to_string(info.fileBytes) + " of " + std::to_string(h.fileBytes) +
+               " bytes";
     if (info.fileBytes > h.fileBytes)
         return std::to_string(info.fileBytes - h.fileBytes) + " bytes longer than its header says";
 
     const size_t count = size_t(h.pixelCount());
     std::vector<uint64_t> table(count);
-    if (!preadAll(fd, table.data(), count * 8, h.tableOffset)) return sysError("cannot read the checksum table");
-    if (hashBytes(table.data(), count * 8) != h.tableHash) return "checksum table does not match its checksum";
+    if (!preadAll(fd, table.data(), count * 8, h.tableOffset))
+        return sysError("cannot read the checksum table");
+    if (hashBytes(table.data(), count * 8) != h.tableHash)
+        return "checksum table does not match its checksum";
     std::vector<uint8_t> records(count * cachefmt::kPixelRecordBytes);
-    if (!preadAll(fd, records.data(), records.size(), h.pixelsOffset)) return sysError("cannot read the pixel samples");
-    if (hashBytes(records.data(), records.size()) != h.pixelsHash) return "pixel samples do not match their checksum";
+    if (!preadAll(fd, records.data(), records.size(), h.pixelsOffset))
+        return sysError("cannot read the pixel samples");
+    if (hashBytes(records.data(), records.size()) != h.pixelsHash)
+        return "pixel samples do not match their checksum";
     if (pixels) {
         pixels->resize(count);
-        for (size_t p = 0; p < count; ++p) (*pixels)[p] = cachefmt::decodePixel(&records[p * cachefmt::kPixelRecordBytes]);
+        for (size_t p = 0; p < count; ++p)
+            (*pixels)[p] = cachefmt::decodePixel(&records[p * cachefmt::kPixelRecordBytes]);
     }
     if (checksums) *checksums = std::move(table);
     return std::string();
@@ -177,7 +185,8 @@ float valueScaleFor(const Scene& scene) {
     const float maxOmega = *std::max_element(omega.begin(), omega.end());
     float maxRho = 0;
     for (const Material& m : scene.materials) {
-        const float kd = std::max({m.kd.r, m.kd.g, m.kd.b, 0.0f}), ks = std::max({m.ks.r, m.ks.g, m.ks.b, 0.0f});
+        const float kd = std::max({m.kd.r, m.kd.g, m.kd.b, 0.0f}),
+                    ks = std::max({m.ks.r, m.ks.g, m.ks.b, 0.0f});
         maxRho = std::max(maxRho, kd / kPi + ks * (std::max(m.exponent, 0.0f) + 2.0f) / (2.0f * kPi));
     }
     // A texel holds at most its misses' weight (≤ 1) plus max ρ·Ω_j of transport.
@@ -227,7 +236,8 @@ TransportCache::~TransportCache() {
     if (fd_ >= 0) ::close(fd_);
 }
 
-std::shared_ptr<TransportCache> TransportCache::open(const std::string& path, uint64_t expectedKey, bool verify) {
+std::shared_ptr<TransportCache> TransportCache::open(const std::string& path, uint64_t expectedKey,
+                                                     bool verify) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(path, sysError("cannot open the transport cache"));
     std::shared_ptr<TransportCache> c(new TransportCache());
@@ -236,8 +246,8 @@ std::shared_ptr<TransportCache> TransportCache::open(const std::string& path, ui
     std::string problem = inspect(fd, c->info_, &c->checksums_, &c->pixels_);
     if (problem.empty() && expectedKey != 0 && c->info_.key != expectedKey) {
         c->info_.stale = true;
-        problem = "holds the transport of another scene or settings (key " + hex64(c->info_.key) + ", expected " +
-                  hex64(expectedKey) + ")";
+        problem = "holds the transport of another scene or settings (key " + hex64(c->info_.key) +
+                  ", expected " + hex64(expectedKey) + ")";
     }
     if (problem.empty() && verify) problem = verifyRows(fd, c->info_, c->checksums_);
     if (!problem.empty()) throw Error(path, problem);
@@ -246,8 +256,8 @@ std::shared_ptr<TransportCache> TransportCache::open(const std::string& path, ui
     return c;
 }
 
-std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const std::string& path, ProgressFn progress,
-                                                      PrecomputeStats* statsOut) {
+std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const std::string& path,
+                                                      ProgressFn progress, PrecomputeStats* statsOut) {
     validateTransportSettings(scene);
     Header h;
     h.formatVersion = kFormatVersion;
@@ -288,13 +298,15 @@ std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const 
                 throw Error(path, "non-finite transport computed near pixel " + std::to_string(first));
             for (uint32_t q = 0; q < n; ++q)
                 table[first + q] = rowChecksum(&buf[size_t(q) * texels * 3], h.rowBytes, first + q);
-            pwriteAll(fd.get(), buf.data(), size_t(n) * h.rowBytes, h.rowsOffset + uint64_t(first) * h.rowBytes, path);
+            pwriteAll(fd.get(), buf.data(), size_t(n) * h.rowBytes,
+                      h.rowsOffset + uint64_t(first) * h.rowBytes, path);
         };
         const PrecomputeStats stats = precomputeTransport(scene, tracer, pixels, sink, std::move(progress));
         if (statsOut) *statsOut = stats;
 
         std::vector<uint8_t> records(count * cachefmt::kPixelRecordBytes);
-        for (size_t p = 0; p < count; ++p) cachefmt::encodePixel(pixels[p], &records[p * cachefmt::kPixelRecordBytes]);
+        for (size_t p = 0; p < count; ++p)
+            cachefmt::encodePixel(pixels[p], &records[p * cachefmt::kPixelRecordBytes]);
         h.tableHash = hashBytes(table.data(), count * 8);
         h.pixelsHash = hashBytes(records.data(), records.size());
         h.precomputeSeconds = stats.seconds;
@@ -309,7 +321,8 @@ std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const 
     });
     // Make the rename itself durable.
     const std::string dir = fs::path(path).parent_path().string();
-    if (const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+    if (const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        dfd >= 0) {
         ::fsync(dfd);
         ::close(dfd);
     }
@@ -317,7 +330,8 @@ std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const 
 }
 
 std::shared_ptr<TransportCache> TransportCache::openOrBuild(const Scene& scene, const std::string& cacheDir,
-                                                            ProgressFn progress, bool* built, std::string* warning) {
+                                                            ProgressFn progress, bool* built,
+                                                            std::string* warning) {
     validateTransportSettings(scene);
     if (built) *built = false;
     if (warning) warning->clear();
@@ -358,7 +372,8 @@ void TransportCache::setRowCacheBytes(size_t bytes) {
 
 void TransportCache::readStored(uint32_t first, uint32_t count, std::vector<uint16_t>& buf) const {
     buf.resize(size_t(count) * info_.rowBytes / sizeof(uint16_t));
-    if (!preadAll(fd_, buf.data(), size_t(count) * info_.rowBytes, info_.rowsOffset + uint64_t(first) * info_.rowBytes))
+    if (!preadAll(fd_, buf.data(), size_t(count) * info_.rowBytes,
+                  info_.rowsOffset + uint64_t(first) * info_.rowBytes))
         throw Error(info_.path, sysError("cannot read the transport cache"));
 }
 
@@ -374,7 +389,8 @@ void TransportCache::decodeVerified(uint32_t first, uint32_t count, const uint16
 }
 
 void TransportCache::readRow(uint32_t p, std::span<Rgb> out) const {
-    if (p >= pixelCount()) throw Error(info_.path, "pixel " + std::to_string(p) + " is outside the transport");
+    if (p >= pixelCount())
+        throw Error(info_.path, "pixel " + std::to_string(p) + " is outside the transport");
     if (out.size() < texelCount()) throw Error(info_.path, "readRow: output span is shorter than a row");
     {
         std::lock_guard<std::mutex> lock(lruMutex_);

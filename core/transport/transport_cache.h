@@ -32,10 +32,10 @@ struct TransportCacheInfo {
     uint64_t key = 0;        ///< TransportCache::keyFor() of the scene it was built for
     uint64_t sceneHash = 0;  ///< Scene::contentHash() of that scene
     int width = 0, height = 0, lightFaceRes = 0, samplesPerPixel = 0;
-    uint64_t fileBytes = 0;  ///< size of the file on disk
-    uint64_t rowBytes = 0;   ///< bytes per stored row
+    uint64_t fileBytes = 0;                                          ///< size of the file on disk
+    uint64_t rowBytes = 0;                                           ///< bytes per stored row
     uint64_t checksumsOffset = 0, pixelsOffset = 0, rowsOffset = 0;  ///< where each part starts
-    float valueScale = 0;    ///< stored value = T·valueScale
+    float valueScale = 0;                                            ///< stored value = T·valueScale
     double precomputeSeconds = 0;
     uint64_t occlusionRays = 0;
     int64_t createdUnixSeconds = 0;
@@ -68,8 +68,8 @@ public:
                                                 bool verifyRows = true);
 
     /// Computes \p scene's transport into \p path (atomically; the parent must exist).
-    static std::shared_ptr<TransportCache> build(const Scene& scene, const std::string& path, ProgressFn progress = {},
-                                                 PrecomputeStats* stats = nullptr);
+    static std::shared_ptr<TransportCache> build(const Scene& scene, const std::string& path,
+                                                 ProgressFn progress = {}, PrecomputeStats* stats = nullptr);
 
     /// The key of \p scene's cache: transportKey(scene) with the format version.
     static uint64_t keyFor(const Scene& scene);
@@ -113,7 +113,8 @@ private:
     // LRU of decoded rows, most recent first.
     mutable std::mutex lruMutex_;
     mutable std::list<std::pair<uint32_t, std::vector<Rgb>>> lru_;
-    mutable std::unordered_map<uint32_t, std::list<std::pair<uint32_t, std::vector<Rgb>>>::iterator> lruIndex_;
+    mutable std::unordered_map<uint32_t, std::list<std::pair<uint32_t, std::vector<Rgb>>>::iterator>
+        lruIndex_;
     size_t lruCapacityRows_ = 1;
 };
 

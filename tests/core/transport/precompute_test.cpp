@@ -36,11 +36,12 @@ TEST(Precompute, WhiteFurnaceSphere) {
         for (uint32_t p = 0; p < t->pixelCount(); ++p) {
             const float cov = t->pixel(p).coverage;
             const Rgb expect = cov * albedo + (1.0f - cov) * Rgb(1.0f);
-            for (int c = 0; c < 3; ++c) ASSERT_NEAR(img.pixels[p][c], expect[c], 0.01f * expect[c]) << "pixel " << p;
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(img.pixels[p][c], expect[c], 0.01f * expect[c]) << "pixel " << p;
             full += cov == 1.0f;
             empty += cov == 0.0f;
         }
-        EXPECT_GT(full, 60);  // the sphere covers the middle of the image
+        EXPECT_GT(full, 60);   // the sphere covers the middle of the image
         EXPECT_GT(empty, 20);  // and the corners see the map
     }
 }
@@ -56,7 +57,8 @@ TEST(Precompute, LightComesFromWhereThePatchIs) {
     const int n = 8;
     const Scene scene = sphereScene(16, n, 1, diffuse(Rgb(0.8f)));
     const auto t = precomputeInMemory(scene);
-    for (const PatchCase& pc : {PatchCase{{1, 0, 0}, "+X"}, PatchCase{{0, 1, 0}, "+Y"}, PatchCase{{0, 0, -1}, "-Z"}}) {
+    for (const PatchCase& pc :
+         {PatchCase{{1, 0, 0}, "+X"}, PatchCase{{0, 1, 0}, "+Y"}, PatchCase{{0, 0, -1}, "-Z"}}) {
         const ImageRgb img = renderExact(*t, patchMap(n, pc.dir, 20, 50.0f));
         double toward = 0, away = 0;
         int towardCount = 0, awayCount = 0;
@@ -106,7 +108,8 @@ TEST(Precompute, SphereCastsAShadowOnTheGround) {
     int shadowed = 0, lit = 0;
     for (uint32_t p = 0; p < t->pixelCount(); ++p) {
         const PixelSample& s = t->pixel(p);
-        if (!s.hit || s.coverage < 1.0f || s.normal.y < 0.99f || s.position.y > -0.99f) continue;  // ground only
+        if (!s.hit || s.coverage < 1.0f || s.normal.y < 0.99f || s.position.y > -0.99f)
+            continue;  // ground only
         const float r = std::hypot(s.position.x, s.position.z);
         if (r < 0.6f) {
             EXPECT_LT(img.pixels[p].g, 1e-3f) << "pixel " << p << " under the sphere";

@@ -46,8 +46,8 @@ Agreement compare(const ImageRgb& exact, const MonteCarloImage& mc, double absTo
         within += ok;
         if (!ok && p + 1 - within <= 5) {  // the first five failures
             char buf[160];
-            std::snprintf(buf, sizeof buf, "pixel %zu: exact %.4g mc %.4g ± %.2g (green); ", p, exact.pixels[p].g,
-                          mc.image.pixels[p].g, mc.standardError.pixels[p].g);
+            std::snprintf(buf, sizeof buf, "pixel %zu: exact %.4g mc %.4g ± %.2g (green); ", p,
+                          exact.pixels[p].g, mc.image.pixels[p].g, mc.standardError.pixels[p].g);
             failures += buf;
         }
     }
@@ -137,11 +137,13 @@ TEST(RenderMonteCarlo, WhiteFurnaceWithinItsErrorBars) {
     for (int y = 0; y < 12; ++y)
         for (int x = 0; x < 12; ++x) {
             const size_t p = size_t(y * 12 + x);
-            const bool hit = tracer.intersect(Ray{scene.camera.eye, scene.camera.rayDirection(x + 0.5f, y + 0.5f)}).valid;
+            const bool hit =
+                tracer.intersect(Ray{scene.camera.eye, scene.camera.rayDirection(x + 0.5f, y + 0.5f)}).valid;
             const Rgb expect = hit ? albedo : Rgb(1.0f);
             bool ok = true;
             for (int c = 0; c < 3; ++c)
-                ok &= std::abs(mc.image.pixels[p][c] - expect[c]) <= 4 * mc.standardError.pixels[p][c] + 1e-3f;
+                ok &=
+                    std::abs(mc.image.pixels[p][c] - expect[c]) <= 4 * mc.standardError.pixels[p][c] + 1e-3f;
             within += ok;
             if (hit) {
                 ++hits;

@@ -17,7 +17,8 @@ namespace {
 using test::phong;
 
 Vec3 unitFromAngles(double theta, double phi) {
-    return Vec3(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(std::sin(theta) * std::sin(phi)));
+    return Vec3(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)),
+                float(std::sin(theta) * std::sin(phi)));
 }
 
 /// Orthonormal frame with w as the third axis.
@@ -119,7 +120,8 @@ TEST(TexelIntegrator, UnoccludedDiffusePointSumsToAlbedo) {
             std::vector<Rgb> row(integ.tables().texelCount(), Rgb(0));
             integ.accumulateUnoccluded(p, 1.0f, row);
             const Rgb s = rowSum(row);
-            for (int c = 0; c < 3; ++c) EXPECT_NEAR(s[c], kd[c], 2e-5 * kd[c]) << "N=" << n << " trial " << trial;
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(s[c], kd[c], 2e-5 * kd[c]) << "N=" << n << " trial " << trial;
         }
     }
 }
@@ -183,8 +185,9 @@ TEST_P(PhongAlbedo, RowSumMatchesBruteForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Exponents, PhongAlbedo,
-                         ::testing::Values(PhongCase{1, 0}, PhongCase{1, 60}, PhongCase{50, 0}, PhongCase{50, 40},
-                                           PhongCase{500, 0}, PhongCase{500, 35}, PhongCase{500, 75}));
+                         ::testing::Values(PhongCase{1, 0}, PhongCase{1, 60}, PhongCase{50, 0},
+                                           PhongCase{50, 40}, PhongCase{500, 0}, PhongCase{500, 35},
+                                           PhongCase{500, 75}));
 
 // Each texel of a sharp lobe (e = 500, the paper's highest) matches its own brute-force
 // integral, not only the sum: no texel is over- or under-sampled.

@@ -7,9 +7,9 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <optional>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <vector>
 
 #include "core/transport/render_exact.h"
@@ -52,7 +52,8 @@ void expectRowsMatch(const std::vector<Rgb>& stored, std::span<const Rgb> exact,
     ASSERT_EQ(stored.size(), exact.size());
     for (size_t j = 0; j < exact.size(); ++j)
         for (int c = 0; c < 3; ++c)
-            ASSERT_NEAR(stored[j][c], exact[j][c], exact[j][c] * (1.01f / 2048.0f) + 1e-8f) << "pixel " << p << " texel " << j;
+            ASSERT_NEAR(stored[j][c], exact[j][c], exact[j][c] * (1.01f / 2048.0f) + 1e-8f)
+                << "pixel " << p << " texel " << j;
 }
 
 class TransportCacheTest : public ::testing::Test {
@@ -71,7 +72,8 @@ TEST_F(TransportCacheTest, RoundTripMatchesThePrecompute) {
     const auto cache = build(&built, &warning);
     EXPECT_TRUE(built);
     EXPECT_EQ(warning, "");
-    EXPECT_EQ(cache->path(), (dir.path() / TransportCache::fileNameFor(TransportCache::keyFor(scene))).string());
+    EXPECT_EQ(cache->path(),
+              (dir.path() / TransportCache::fileNameFor(TransportCache::keyFor(scene))).string());
     EXPECT_EQ(filesIn(dir.str()), 1u);
     const auto mem = precomputeInMemory(scene);
     ASSERT_EQ(cache->width(), 8);
@@ -100,9 +102,11 @@ TEST_F(TransportCacheTest, RoundTripMatchesThePrecompute) {
         next = first + count;
     });
     EXPECT_EQ(next, cache->pixelCount());
-    const ImageRgb a = renderExact(*cache, test::syntheticSky(4)), b = renderExact(*mem, test::syntheticSky(4));
+    const ImageRgb a = renderExact(*cache, test::syntheticSky(4)),
+                   b = renderExact(*mem, test::syntheticSky(4));
     for (size_t p = 0; p < a.pixels.size(); ++p)
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.pixels[p][c], b.pixels[p][c], 1e-3f * b.pixels[p][c] + 1e-6f);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(a.pixels[p][c], b.pixels[p][c], 1e-3f * b.pixels[p][c] + 1e-6f);
 }
 
 TEST_F(TransportCacheTest, ReopeningReusesTheFile) {
@@ -111,8 +115,8 @@ TEST_F(TransportCacheTest, ReopeningReusesTheFile) {
     bool built = true;
     std::string warning = "x";
     int progressCalls = 0;
-    const auto again = TransportCache::openOrBuild(scene, dir.str(), [&](double) { return ++progressCalls, true; },
-                                                   &built, &warning);
+    const auto again = TransportCache::openOrBuild(
+        scene, dir.str(), [&](double) { return ++progressCalls, true; }, &built, &warning);
     EXPECT_FALSE(built);
     EXPECT_EQ(warning, "");
     EXPECT_EQ(progressCalls, 0);  // nothing was computed
@@ -129,8 +133,9 @@ TEST_F(TransportCacheTest, ChangedSceneOrSettingsRebuild) {
     build(&built);
     EXPECT_TRUE(built);
     EXPECT_EQ(filesIn(dir.str()), 2u);
-    for (auto change : {+[](Scene& s) { s.transport.samplesPerPixel = 1; }, +[](Scene& s) { s.transport.lightFaceRes = 2; },
-                        +[](Scene& s) { s.camera.fovYDeg += 1; }}) {
+    for (auto change :
+         {+[](Scene& s) { s.transport.samplesPerPixel = 1; }, +[](Scene& s) { s.transport.lightFaceRes = 2; },
+          +[](Scene& s) { s.camera.fovYDeg += 1; }}) {
         Scene other = scene;
         change(other);
         EXPECT_NE(TransportCache::keyFor(other), TransportCache::keyFor(scene));
@@ -168,14 +173,15 @@ TEST_P(CorruptCache, FlippedByteIsDetectedAndRebuilt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Regions, CorruptCache,
-    ::testing::Values(Region{"magic", [](const TransportCacheInfo&) -> uint64_t { return 2; }},
-                      Region{"dimensions", [](const TransportCacheInfo&) -> uint64_t { return 40; }},
-                      Region{"reserved", [](const TransportCacheInfo&) -> uint64_t { return 200; }},
-                      Region{"checksums", [](const TransportCacheInfo& i) { return i.checksumsOffset + 13; }},
-                      Region{"pixels", [](const TransportCacheInfo& i) { return i.pixelsOffset + 48 * 5 + 20; }},
-                      Region{"firstRow", [](const TransportCacheInfo& i) { return i.rowsOffset + 3; }},
-                      Region{"middleRow", [](const TransportCacheInfo& i) { return i.rowsOffset + 7 * i.rowBytes + 101; }},
-                      Region{"lastByte", [](const TransportCacheInfo& i) { return i.fileBytes - 1; }}),
+    ::testing::Values(
+        Region{"magic", [](const TransportCacheInfo&) -> uint64_t { return 2; }},
+        Region{"dimensions", [](const TransportCacheInfo&) -> uint64_t { return 40; }},
+        Region{"reserved", [](const TransportCacheInfo&) -> uint64_t { return 200; }},
+        Region{"checksums", [](const TransportCacheInfo& i) { return i.checksumsOffset + 13; }},
+        Region{"pixels", [](const TransportCacheInfo& i) { return i.pixelsOffset + 48 * 5 + 20; }},
+        Region{"firstRow", [](const TransportCacheInfo& i) { return i.rowsOffset + 3; }},
+        Region{"middleRow", [](const TransportCacheInfo& i) { return i.rowsOffset + 7 * i.rowBytes + 101; }},
+        Region{"lastByte", [](const TransportCacheInfo& i) { return i.fileBytes - 1; }}),
     [](const ::testing::TestParamInfo<Region>& p) { return std::string(p.param.name); });
 
 TEST_F(TransportCacheTest, TruncatedOrExtendedFileIsRebuilt) {
@@ -224,7 +230,8 @@ TEST_F(TransportCacheTest, FileOfAnotherSceneUnderThisNameIsStale) {
     const std::string pathA = build()->path();
     Scene other = scene;
     other.materials[0].exponent = 20;
-    const std::string pathB = (dir.path() / TransportCache::fileNameFor(TransportCache::keyFor(other))).string();
+    const std::string pathB =
+        (dir.path() / TransportCache::fileNameFor(TransportCache::keyFor(other))).string();
     fs::copy_file(pathA, pathB);
     bool built = false;
     std::string warning;
@@ -236,7 +243,8 @@ TEST_F(TransportCacheTest, FileOfAnotherSceneUnderThisNameIsStale) {
 
 TEST_F(TransportCacheTest, CancellationLeavesNoFile) {
     int calls = 0;
-    EXPECT_THROW(TransportCache::openOrBuild(scene, dir.str(), [&](double) { return ++calls < 2; }), Cancelled);
+    EXPECT_THROW(TransportCache::openOrBuild(scene, dir.str(), [&](double) { return ++calls < 2; }),
+                 Cancelled);
     EXPECT_EQ(filesIn(dir.str()), 0u);
 }
 
@@ -252,7 +260,8 @@ TEST_F(TransportCacheTest, LazyOpenCatchesCorruptionOnRead) {
         FAIL() << "corrupt row served";
     } catch (const Error& e) {
         EXPECT_EQ(e.where(), path);
-        EXPECT_NE(std::string(e.what()).find("row 5 does not match its checksum"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("row 5 does not match its checksum"), std::string::npos)
+            << e.what();
     }
     EXPECT_THROW(lazy->forEachBlock([](uint32_t, uint32_t, std::span<const Rgb>) {}), Error);
 }
@@ -309,7 +318,10 @@ TEST_F(TransportCacheTest, AbandonedTemporaryFilesAreRemoved) {
 }
 
 TEST(TransportCacheDir, DefaultFollowsTheEnvironment) {
-    auto saved = [](const char* n) { const char* v = std::getenv(n); return v ? std::optional<std::string>(v) : std::nullopt; };
+    auto saved = [](const char* n) {
+        const char* v = std::getenv(n);
+        return v ? std::optional<std::string>(v) : std::nullopt;
+    };
     const auto envy = saved("ENVY_CACHE_DIR"), xdg = saved("XDG_CACHE_HOME"), home = saved("HOME");
     ::setenv("ENVY_CACHE_DIR", "/a/envy", 1);
     ::setenv("XDG_CACHE_HOME", "/b/xdg", 1);
@@ -320,8 +332,10 @@ TEST(TransportCacheDir, DefaultFollowsTheEnvironment) {
     ::setenv("XDG_CACHE_HOME", "", 1);
     EXPECT_EQ(TransportCache::defaultCacheDir(), "/c/home/.cache/envylight");
     auto restore = [](const char* n, const std::optional<std::string>& v) {
-        if (v) ::setenv(n, v->c_str(), 1);
-        else ::unsetenv(n);
+        if (v)
+            ::setenv(n, v->c_str(), 1);
+        else
+            ::unsetenv(n);
     };
     restore("ENVY_CACHE_DIR", envy);
     restore("XDG_CACHE_HOME", xdg);
@@ -336,7 +350,8 @@ TEST(TransportCacheDir, UnwritableDirectoryIsAnError) {
         FAIL() << "cancelled";
     } catch (const Error& e) {
         EXPECT_EQ(e.where(), "/proc/envylight-cache");
-        EXPECT_NE(std::string(e.what()).find("cannot create the transport cache directory"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("cannot create the transport cache directory"),
+                  std::string::npos);
     }
 }
 

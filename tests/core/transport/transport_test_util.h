@@ -19,8 +19,9 @@ class TempDir {
 public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = std::filesystem::temp_directory_path() /
-                (std::string("envy-transport-") + (info ? info->name() : "x") + "-" + std::to_string(::getpid()));
+        path_ =
+            std::filesystem::temp_directory_path() /
+            (std::string("envy-transport-") + (info ? info->name() : "x") + "-" + std::to_string(::getpid()));
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
     }
@@ -65,7 +66,8 @@ inline Scene sphereScene(int pixels, int faceRes, int spp, const Material& spher
     s.transport.samplesPerPixel = spp;
     addShape(s, "sphere", makeSphere(1.0f, 48), glm::mat4(1.0f), sphere);
     if (ground) {
-        addShape(s, "ground", makePlane(40.0f), glm::translate(glm::mat4(1.0f), Vec3(0, -1, 0)), groundMaterial);
+        addShape(s, "ground", makePlane(40.0f), glm::translate(glm::mat4(1.0f), Vec3(0, -1, 0)),
+                 groundMaterial);
         // Look down a little so the ground and the sphere's shadow are in view.
         s.camera.eye = Vec3(0, 1.6f, 4.2f);
         s.camera.target = Vec3(0, -0.4f, 0);
@@ -81,7 +83,8 @@ inline CubeMap syntheticSky(int faceRes) {
     for (size_t k = 0; k < m.texelCount(); ++k) {
         const Vec3 d = m.direction(k);
         const float up = std::max(d.y, 0.0f);
-        Rgb c = d.y >= 0 ? glm::mix(Rgb(0.9f, 0.95f, 1.0f), Rgb(0.25f, 0.45f, 0.9f), up) : Rgb(0.3f, 0.22f, 0.15f);
+        Rgb c = d.y >= 0 ? glm::mix(Rgb(0.9f, 0.95f, 1.0f), Rgb(0.25f, 0.45f, 0.9f), up)
+                         : Rgb(0.3f, 0.22f, 0.15f);
         const float s = std::max(glm::dot(d, sun), 0.0f);
         c += Rgb(6.0f, 5.0f, 3.5f) * std::pow(s, 24.0f);
         m[k] = c;
