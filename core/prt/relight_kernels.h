@@ -1,0 +1,26 @@
+#pragma once
+/// \file Internal: the sparse-multiply kernels behind relightInto() (relight_kernels.cpp).
+#include <cstddef>
+
+#include "core/prt/compressed_transport.h"
+#include "core/prt/relight.h"
+
+namespace envy::prt_detail {
+
+/// Up to kMaxLayers lights relit in one pass: out[l][p] for pixels [p0, p1).
+constexpr size_t kMaxLayers = 4;
+struct KernelArgs {
+    const CompressedTransport* transport = nullptr;
+    const WaveletLight* lights[kMaxLayers] = {};
+    Rgb* out[kMaxLayers] = {};
+    size_t layers = 0;
+};
+
+/// Computes B_p = scale_p·Σ_terms q·L̃[index] + Σ_faces scaling_p,f ⊙ L̃[f·N²] for every
+/// layer. \p kernel must be resolved and available.
+void relightRange(Kernel kernel, const KernelArgs& args, size_t p0, size_t p1);
+
+bool cpuHasAvx2();
+bool cpuHasAvx512();
+
+}  // namespace envy::prt_detail
