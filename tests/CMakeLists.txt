@@ -7,7 +7,7 @@ envy_tests(envy_transport_tests core/transport envy_transport)
 envy_tests(envy_prt_tests       core/prt       envy_prt)
 envy_tests(envy_edit_tests      core/edit      envy_edit)
 envy_tests(envy_nodes_tests     nodes          envy_nodes)
-envy_tests(envy_cli_tests       app            envy_core)
+envy_tests(envy_cli_tests       app            envy_core envy_nodes)
 if(TARGET envy_cli_tests)
   # The CLI tests run the real binary, as a user would.
   add_dependencies(envy_cli_tests envylight)

@@ -1,4 +1,4 @@
-// envylight info FILE: describes an environment map, a scene or a transport cache.
+// envylight info FILE: describes an environment map, a scene, a transport cache or a graph.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,11 +102,14 @@ void infoCache(const std::string& path) {
 
 }  // namespace
 
+int runGraphInfo(const std::string& path);  // cmd_graph.cpp
+
 int runInfo(const std::vector<std::string>& argv) {
     Args args("info", argv, {}, {});
     if (args.helpRequested()) {
         std::puts("usage: envylight info FILE\n"
-                  "Describes an environment map (.exr, .hdr), a scene (.json) or a transport cache (.envt).");
+                  "Describes an environment map (.exr, .hdr), a scene (.json), a transport cache (.envt)\n"
+                  "or a node graph (.envy: nodes, keyframed parameters, connections, problems; exit 2 if any).");
         return 0;
     }
     args.requirePositional({"FILE"});
@@ -121,8 +124,10 @@ int runInfo(const std::vector<std::string>& argv) {
         infoScene(path);
     else if (ext == ".envt")
         infoCache(path);
+    else if (ext == ".envy")
+        return runGraphInfo(path);
     else
-        throw Error(path, "don't know what this is: expected .exr, .hdr, .json (scene) or .envt (transport cache)");
+        throw Error(path, "don't know what this is: expected .exr, .hdr, .json (scene), .envt (transport cache) or .envy (graph)");
     return 0;
 }
 

@@ -1,5 +1,6 @@
 // envylight precompute SCENE [--cache DIR]
 // envylight render SCENE --env MAP [--out DIR] [--cache DIR] [--env-rotate-deg X Y Z] [display options]
+// (envylight render GRAPH.envy … is in cmd_graph.cpp)
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -65,7 +66,15 @@ int runPrecompute(const std::vector<std::string>& argv) {
     return 0;
 }
 
+int runGraphRender(const std::vector<std::string>& argv);  // cmd_graph.cpp
+
+/// Whether \p arg names a graph file (render and info hand those to cmd_graph.cpp).
+bool isGraphPath(const std::string& arg) { return arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".envy") == 0; }
+
 int runRender(const std::vector<std::string>& argv) {
+    // `render GRAPH.envy …` evaluates a node graph; scenes end in .json.
+    for (const std::string& a : argv)
+        if (isGraphPath(a)) return runGraphRender(argv);
     Args args("render", argv, withDisplayOptions({{"--env", 1}, {"--out", 1}, {"--cache", 1}, {"--env-rotate-deg", 3},
                                                   {"--name", 1}, {"--background", 1}}),
               {});

@@ -10,13 +10,17 @@ int runConvert(const std::vector<std::string>& args);
 int runInfo(const std::vector<std::string>& args);
 int runPrecompute(const std::vector<std::string>& args);
 int runRender(const std::vector<std::string>& args);
+int runBench(const std::vector<std::string>& args);
+int runSelect(const std::vector<std::string>& args);
 
 namespace {
 const Command kCommands[] = {
     {"precompute", "precompute SCENE [--cache DIR]", runPrecompute},
-    {"render", "render SCENE --env MAP [--out DIR]", runRender},
+    {"render", "render SCENE --env MAP [--out DIR] | render GRAPH.envy [--frames A-B] [--node ID]... [--out DIR]", runRender},
     {"convert", "convert IN OUT [--to latlong|cube] [--face-res N] [--rotate-deg X Y Z]", runConvert},
     {"info", "info FILE", runInfo},
+    {"select", "select SCENE --env MAP --strokes STROKES.json", runSelect},
+    {"bench", "bench [--quick] [--json]", runBench},
 };
 }  // namespace
 

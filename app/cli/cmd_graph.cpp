@@ -1,0 +1,267 @@
+// envylight render GRAPH.envy [--frames A-B] [--node ID]… [--out DIR] [--cache DIR]
+// envylight info GRAPH.envy
+//
+// A graph (docs/graph-format.md) is evaluated frame by frame (§3.3: "a new environment map
+// for each frame"): for every frame, each sink node asked for (by default every node without
+// outputs — Write, WriteImage) is pulled through the evaluator, which computes only what it
+// depends on and reuses every result whose parameters did not change between frames.
+#include <chrono>
+#include <cstdio>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli/args.h"
+#include "core/util/error.h"
+#include "core/util/progress.h"
+#include "nodes/evaluator.h"
+#include "nodes/graph_file.h"
+#include "nodes/paths.h"
+
+namespace envy::cli {
+
+using namespace envy::nodes;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// "3", "1-48" or "-2--1" → the inclusive range; throws on anything else.
+FrameRange parseFrames(const std::string& s) {
+    auto number = [&](const std::string& t) {
+        size_t used = 0;
+        int v = 0;
+        try {
+            v = std::stoi(t, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (t.empty() || used != t.size()) throw Error("--frames", "expected A-B or A (frame numbers), got '" + s + "'");
+        return v;
+    };
+    // The separator is the first '-' that is not a leading sign.
+    const size_t dash = s.find('-', 1);
+    FrameRange r;
+    r.start = number(dash == std::string::npos ? s : s.substr(0, dash));
+    r.end = dash == std::string::npos ? r.start : number(s.substr(dash + 1));
+    if (r.end < r.start) throw Error("--frames", "the range " + s + " ends before it starts");
+    return r;
+}
+
+/// Replaces Path parameter \p param of node \p id with \p value (nodes are shared: copy, then swap in).
+void setPathParam(GraphData& g, const std::string& id, size_t param, std::string value) {
+    auto n = std::make_shared<Node>(*g.findNode(id));
+    n->params[param] = Param(ParamValue(std::move(value)));
+    g.nodes[id] = std::move(n);
+}
+
+/// The nodes rendered by default: sinks, i.e. types without outputs (Write, WriteImage).
+bool isSink(const Node& n) { return n.type->outputs.empty(); }
+
+/// The files node \p n writes at \p frame: its Output paths, frame-expanded and resolved.
+std::vector<std::string> outputFiles(const GraphData& g, const Node& n, int frame) {
+    std::vector<std::string> out;
+    for (size_t i = 0; i < n.type->params.size(); ++i) {
+        const ParamSpec& s = n.type->params[i];
+        if (s.type != ParamType::Path || s.pathRole != PathRole::Output) continue;
+        const auto* raw = std::get_if<std::string>(&n.params[i].constant());
+        if (raw && !raw->empty()) out.push_back(resolvePath(g.baseDir, expandFramePattern(*raw, frame)));
+    }
+    return out;
+}
+
+std::string keyframedSummary(const ParamSpec& spec, const Param& p) {
+    std::string s;
+    for (const Keyframe& k : p.keys()) {
+        if (!s.empty()) s += ", ";
+        s += std::to_string(k.frame) + ": " + describeParamValue(k.value);
+        if (&k != &p.keys().back()) s += " (" + std::string(interpName(k.interp)) + ")";
+    }
+    return spec.name + " [" + s + "]";
+}
+
+/// Required inputs nobody feeds: legal in a file (a graph may be unfinished), fatal when the
+/// node is evaluated.
+std::vector<std::string> unconnectedInputs(const GraphData& g) {
+    std::vector<std::string> out;
+    for (const auto& [id, n] : g.nodes)
+        for (const PortSpec& in : n->type->inputs)
+            if (!in.optional && !g.sourceOf(Endpoint{id, in.name}))
+                out.push_back("node '" + id + "': required input '" + in.name + "' is not connected");
+    return out;
+}
+
+}  // namespace
+
+/// `render GRAPH`: see the file comment and docs/cli.md.
+int runGraphRender(const std::vector<std::string>& argv) {
+    Args args("render", argv, {{"--frames", 1}, {"--node", 1}, {"--out", 1}, {"--cache", 1}}, {});
+    if (args.helpRequested()) {
+        std::puts("usage: envylight render GRAPH.envy [--frames A-B] [--node ID]... [--out DIR] [--cache DIR]\n"
+                  "Evaluates the graph's Write and WriteImage nodes (or the nodes named by --node) for each\n"
+                  "frame of the range (default: the graph's \"frames\"), printing a line per frame.\n"
+                  "  --frames A-B  frames to render, inclusive (A alone: one frame)\n"
+                  "  --node ID     evaluate only node ID (repeatable; any node, not only writers)\n"
+                  "  --out DIR     relative output paths of writer nodes land under DIR instead of\n"
+                  "                the graph file's folder (absolute ones are kept)\n"
+                  "  --cache DIR   transport cache folder of every Scene node (overrides cache_dir)\n"
+                  "A node that fails is reported as 'GRAPH: node 'ID': …'; everything that does not\n"
+                  "depend on it is still written, and the exit status is 2.");
+        return 0;
+    }
+    args.requirePositional({"GRAPH"});
+    const std::string path = args.positional()[0];
+    GraphData g = loadGraph(path);
+    const FrameRange frames = args.has("--frames") ? parseFrames(args.get("--frames")) : g.frames;
+
+    std::vector<std::string> targets;
+    if (args.has("--node")) {
+        for (const std::string& id : args.getAll("--node")) {
+            if (!g.findNode(id)) {
+                std::vector<std::string> ids;
+                for (const auto& [k, n] : g.nodes) ids.push_back(k);
+                throw Error(path, "--node: no node '" + id + "'" + didYouMean(id, ids));
+            }
+            if (std::find(targets.begin(), targets.end(), id) == targets.end()) targets.push_back(id);
+        }
+    } else {
+        for (const auto& [id, n] : g.nodes)
+            if (isSink(*n)) targets.push_back(id);
+        if (targets.empty()) throw Error(path, "the graph has no Write or WriteImage node (name one with --node ID)");
+    }
+
+    // --out: relative output paths resolve against DIR instead of the graph's folder; --cache:
+    // every Scene's transport cache goes to DIR. Both are rewritten as absolute paths, so the
+    // graph's baseDir (which input files resolve against) stays as it is.
+    const std::string outDir = args.has("--out") ? std::filesystem::absolute(args.get("--out")).lexically_normal().string() : "";
+    const std::string cacheDir = args.has("--cache") ? std::filesystem::absolute(args.get("--cache")).lexically_normal().string() : "";
+    std::vector<std::string> ids;
+    for (const auto& [id, n] : g.nodes) ids.push_back(id);
+    for (const std::string& id : ids) {
+        const Node& n = *g.findNode(id);
+        for (size_t i = 0; i < n.type->params.size(); ++i) {
+            const ParamSpec& s = n.type->params[i];
+            if (s.type != ParamType::Path) continue;
+            const auto* raw = std::get_if<std::string>(&n.params[i].constant());
+            if (!raw) continue;
+            if (!outDir.empty() && s.pathRole == PathRole::Output && !raw->empty() && std::filesystem::path(*raw).is_relative())
+                setPathParam(g, id, i, (std::filesystem::path(outDir) / *raw).lexically_normal().string());
+            else if (!cacheDir.empty() && s.name == "cache_dir" && n.type->id == "envy.Scene")
+                setPathParam(g, id, i, cacheDir);
+        }
+    }
+
+    Evaluator evaluator;
+    // One terminal bar per node, made on first report (map nodes keep the labels in place).
+    std::map<std::string, std::pair<std::string, ProgressFn>> bars;
+    EvalOptions opts;
+    opts.progress = [&](const std::string& node, double fraction) {
+        auto it = bars.find(node);
+        if (it == bars.end()) {
+            it = bars.emplace(node, std::make_pair(node, ProgressFn())).first;
+            it->second.second = terminalProgress(it->second.first.c_str());
+        }
+        if (it->second.second) it->second.second(fraction);
+    };
+    std::set<std::string> reported;  // a failing node is retried for each target; say it once
+    opts.warning = [&](const std::string& node, const std::string& message) {
+        const std::string line = path + ": node '" + node + "': " + message;
+        if (reported.insert("w" + line).second) std::fprintf(stderr, "envylight: warning: %s\n", line.c_str());
+    };
+
+    const int count = frames.end - frames.start + 1;
+    int failures = 0;
+    const auto total = Clock::now();
+    for (int frame = frames.start; frame <= frames.end; ++frame) {
+        const auto start = Clock::now();
+        std::vector<std::string> wrote, failed;
+        for (const std::string& id : targets) {
+            try {
+                evaluator.evaluateNode(g, id, frame, opts);
+                for (const std::string& f : outputFiles(g, *g.findNode(id), frame)) wrote.push_back(f);
+            } catch (const NodeError& e) {
+                ++failures;
+                failed.push_back(id);
+                const std::string line = path + ": " + e.what();
+                if (reported.insert("e" + line).second) std::fprintf(stderr, "envylight: error: %s\n", line.c_str());
+            }
+        }
+        std::string files;
+        for (const std::string& f : wrote) files += (files.empty() ? "" : ", ") + f;
+        std::string failedText;
+        for (const std::string& f : failed) failedText += (failedText.empty() ? "" : ", ") + f;
+        std::printf("frame %d (%d/%d) in %.2f s: %s%s%s\n", frame, frame - frames.start + 1, count, secondsSince(start),
+                    wrote.empty() ? "wrote nothing" : ("wrote " + files).c_str(), failed.empty() ? "" : "; failed: ",
+                    failedText.c_str());
+        std::fflush(stdout);
+    }
+    const EvalStats st = evaluator.stats();
+    std::printf("rendered %d frame%s of %zu node%s in %.2f s (%llu node evaluations, %llu cache hits)\n", count,
+                count == 1 ? "" : "s", targets.size(), targets.size() == 1 ? "" : "s", secondsSince(total),
+                (unsigned long long)st.evaluations, (unsigned long long)st.hits);
+    return failures ? 2 : 0;
+}
+
+/// `info GRAPH`: nodes, keyframed parameters, connections, frames and problems.
+int runGraphInfo(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, "cannot read the file");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    nlohmann::json doc = parseGraphText(text, path);
+    const int version = upgradeGraphJson(doc, path);
+    const std::vector<GraphDiagnostic> problems = validateGraphJson(doc, path, builtinNodeRegistry());
+
+    std::printf("%s: envylight graph, version %d%s\n", path.c_str(), version,
+                version == kGraphVersion ? "" : (" (read as version " + std::to_string(kGraphVersion) + ")").c_str());
+    if (!problems.empty()) {
+        // The document cannot be built; list what it says, then every problem.
+        const nlohmann::json& nodes = doc.contains("nodes") && doc["nodes"].is_array() ? doc["nodes"] : nlohmann::json::array();
+        std::printf("  nodes:       %zu\n", nodes.size());
+        for (const auto& n : nodes) {
+            const auto str = [&](const char* k) {
+                return n.is_object() && n.contains(k) && n[k].is_string() ? n[k].get<std::string>() : std::string("?");
+            };
+            std::printf("    %-16s %s\n", str("id").c_str(), str("type").c_str());
+        }
+        std::printf("  problems:    %zu\n", problems.size());
+        for (const GraphDiagnostic& d : problems) std::printf("    %s: %s\n", d.where.c_str(), d.what.c_str());
+        throw Error(path, std::to_string(problems.size()) + " problem" + (problems.size() == 1 ? "" : "s") +
+                              " (listed above); first: " + problems.front().where + ": " + problems.front().what);
+    }
+    const GraphData g = buildGraph(doc, builtinNodeRegistry(), folderOf(path));
+    std::printf("  frames:      %d-%d (%d frame%s)\n", g.frames.start, g.frames.end, g.frames.end - g.frames.start + 1,
+                g.frames.end == g.frames.start ? "" : "s");
+    std::printf("  nodes:       %zu\n", g.nodes.size());
+    for (const auto& [id, n] : g.nodes) {
+        std::string keyed;
+        for (size_t i = 0; i < n->type->params.size(); ++i)
+            if (n->params[i].isAnimated()) keyed += (keyed.empty() ? "" : "; ") + keyframedSummary(n->type->params[i], n->params[i]);
+        if (keyed.empty())
+            std::printf("    %-16s %s\n", id.c_str(), n->type->id.c_str());
+        else
+            std::printf("    %-16s %-24s keyed: %s\n", id.c_str(), n->type->id.c_str(), keyed.c_str());
+    }
+    const std::vector<Connection> conns = g.connections();
+    std::printf("  connections: %zu\n", conns.size());
+    for (const Connection& c : conns) std::printf("    %s -> %s\n", c.from.str().c_str(), c.to.str().c_str());
+    std::vector<std::string> sinks;
+    for (const auto& [id, n] : g.nodes)
+        if (isSink(*n)) sinks.push_back(id);
+    std::string sinkText;
+    for (const std::string& s : sinks) sinkText += (sinkText.empty() ? "" : ", ") + s;
+    std::printf("  writes:      %s\n", sinks.empty() ? "nothing (no Write or WriteImage node)" : sinkText.c_str());
+    const std::vector<std::string> loose = unconnectedInputs(g);
+    std::printf("  problems:    none%s\n", loose.empty() ? "" : " (the graph is unfinished:)");
+    for (const std::string& l : loose) std::printf("    warning: %s\n", l.c_str());
+    return 0;
+}
+
+}  // namespace envy::cli

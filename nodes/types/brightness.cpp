@@ -1,0 +1,35 @@
+// envy.Brightness: §3.2 "Brightness and Tint", L̃f(ω) = α·Lf(ω) with α a colour (here
+// scale · tint, so brightness and hue can be keyframed separately, §3.3).
+#include "nodes/registry.h"
+#include "nodes/types/common.h"
+#include "nodes/types/types.h"
+
+namespace envy::nodes {
+
+namespace {
+
+void declare(NodeDeclBuilder& b) {
+    b.category("Edit").doc("Scales one layer by a colour: brightness and tint of the selected feature (§3.2).");
+    b.input("layers", PortType::Layers);
+    b.output("layers", PortType::Layers);
+    b.addFloat("scale", 1.0, 0.0, 1e6).describe("α: the brightness factor (0 removes the feature)");
+    b.addColor("tint", glm::dvec3(1.0), 0.0, 1e6).describe("per-channel factor, multiplied with scale");
+    addLayerParam(b, "the layer scaled");
+}
+
+void evaluate(EvalContext& ctx) {
+    auto in = ctx.input<LayersValue>("layers");
+    const Rgb alpha = float(ctx.getFloat("scale")) * ctx.getColor("tint");
+    const LayerTarget target = layerParam(ctx);
+    // Only the target layer changes; the other is passed on without a copy.
+    const bool fg = target == LayerTarget::Foreground;
+    auto scaled = std::make_shared<const CubeMap>((fg ? in->foreground() : in->background()) * alpha);
+    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? scaled : in->foregroundPtr(), fg ? in->backgroundPtr() : scaled,
+                                                          in->context(), in->selectionMask()));
+}
+
+}  // namespace
+
+void registerBrightness(NodeRegistry& reg) { reg.add("envy.Brightness", "Brightness", declare, evaluate); }
+
+}  // namespace envy::nodes

@@ -1,0 +1,76 @@
+// envy.TranslateHighlight and envy.TranslateShadow: §3.2 "Translation" driven by a reference
+// stroke (where the feature is) and a target stroke (where it should go): the layer is
+// rotated by the minimal rotation taking ω_r to ω_t. "amount" slerps from no rotation to the
+// whole one, so the move can be keyframed (§3.3: rotations are interpolated).
+#include <cmath>
+
+#include "core/edit/translate.h"
+#include "core/edit/warp.h"
+#include "nodes/registry.h"
+#include "nodes/types/common.h"
+#include "nodes/types/types.h"
+
+namespace envy::nodes {
+
+namespace {
+
+void declareCommon(NodeDeclBuilder& b) {
+    b.input("layers", PortType::Layers);
+    b.input("scene", PortType::Scene).describe("whose rendered image the strokes are drawn on");
+    b.output("layers", PortType::Layers);
+    b.addStrokes("strokes").describe("{\"reference\": [...], \"target\": [...]}: strokes in image pixels").checkJson = checkStrokesJson;
+    b.addFloat("amount", 1.0, 0.0, 1.0).describe("fraction of the rotation applied (slerp from none to all)");
+    addLayerParam(b, "the layer moved");
+}
+
+void declareHighlight(NodeDeclBuilder& b) {
+    b.category("Edit").doc("Moves a highlight from the reference stroke to the target stroke (§3.2).");
+    declareCommon(b);
+}
+
+void declareShadow(NodeDeclBuilder& b) {
+    b.category("Edit").doc("Moves a shadow from the reference stroke to the target stroke, pivoting about its occluder (§3.2).");
+    declareCommon(b);
+}
+
+/// The result of a translation at the "amount" asked.
+void output(EvalContext& ctx, const LayersValue& in, TranslationResult r) {
+    const double amount = ctx.getFloat("amount");
+    if (amount >= 1.0) {
+        ctx.setOutput("layers", LayersValue::make(std::move(r.layers), in.selectionMask()));
+        return;
+    }
+    const glm::quat q = glm::slerp(glm::quat(1, 0, 0, 0), glm::normalize(glm::quat_cast(r.rotation)), float(amount));
+    const bool fg = layerParam(ctx) == LayerTarget::Foreground;
+    auto turned = std::make_shared<const CubeMap>(rotateMap(fg ? in.foreground() : in.background(), glm::mat3_cast(q)));
+    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? turned : in.foregroundPtr(), fg ? in.backgroundPtr() : turned,
+                                                          in.context(), in.selectionMask()));
+}
+
+void evaluateHighlight(EvalContext& ctx) {
+    auto in = ctx.input<LayersValue>("layers");
+    auto scene = ctx.input<SceneValue>("scene");
+    const StrokeSet strokes = strokesParam(ctx, "strokes");
+    auto transport = sceneTransport(*scene, ctx);
+    output(ctx, *in, translateHighlight(in->toLayers(), *transport, strokes, layerParam(ctx), ctx.progress()));
+}
+
+void evaluateShadow(EvalContext& ctx) {
+    auto in = ctx.input<LayersValue>("layers");
+    auto scene = ctx.input<SceneValue>("scene");
+    const StrokeSet strokes = strokesParam(ctx, "strokes");
+    auto transport = sceneTransport(*scene, ctx);
+    auto tracer = sceneTracer(*scene);
+    output(ctx, *in, translateShadow(in->toLayers(), *transport, *tracer, strokes, layerParam(ctx)));
+}
+
+}  // namespace
+
+void registerTranslateHighlight(NodeRegistry& reg) {
+    reg.add("envy.TranslateHighlight", "Translate Highlight", declareHighlight, evaluateHighlight);
+}
+void registerTranslateShadow(NodeRegistry& reg) {
+    reg.add("envy.TranslateShadow", "Translate Shadow", declareShadow, evaluateShadow);
+}
+
+}  // namespace envy::nodes

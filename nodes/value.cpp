@@ -1,0 +1,79 @@
+#include "nodes/value.h"
+
+#include "core/scene/scene.h"
+#include "core/util/error.h"
+#include "nodes/resources.h"
+
+namespace envy::nodes {
+
+std::string_view portTypeName(PortType t) {
+    switch (t) {
+        case PortType::EnvMap: return "EnvMap";
+        case PortType::Layers: return "Layers";
+        case PortType::Image: return "Image";
+        case PortType::Scene: return "Scene";
+    }
+    return "?";
+}
+
+size_t cubeMapBytes(const CubeMap& m) { return sizeof(CubeMap) + m.texelCount() * sizeof(Rgb); }
+
+EnvMapValue::EnvMapValue(std::shared_ptr<const CubeMap> map) : map_(std::move(map)) {
+    if (!map_) throw Error("an EnvMap value needs a map");
+}
+
+size_t EnvMapValue::sizeBytes() const { return sizeof(*this) + cubeMapBytes(*map_); }
+
+LayersValue::LayersValue(std::shared_ptr<const CubeMap> fg, std::shared_ptr<const CubeMap> bg,
+                         std::shared_ptr<const SelectionContext> context, std::shared_ptr<const CubeMap> mask)
+    : fg_(std::move(fg)), bg_(std::move(bg)), context_(std::move(context)), mask_(std::move(mask)) {
+    if (!fg_ || !bg_) throw Error("a Layers value needs both layers");
+    if (fg_->faceRes() != bg_->faceRes())
+        throw Error("foreground (" + std::to_string(fg_->faceRes()) + "²) and background (" +
+                    std::to_string(bg_->faceRes()) + "²) layers differ in face resolution");
+    if (mask_ && mask_->faceRes() != fg_->faceRes()) mask_.reset();
+}
+
+std::shared_ptr<const LayersValue> LayersValue::make(Layers&& layers, std::shared_ptr<const CubeMap> mask) {
+    return std::make_shared<const LayersValue>(std::make_shared<const CubeMap>(std::move(layers.foreground)),
+                                               std::make_shared<const CubeMap>(std::move(layers.background)),
+                                               std::move(layers.context), std::move(mask));
+}
+
+Layers LayersValue::toLayers() const { return Layers{*fg_, *bg_, context_}; }
+
+namespace {
+size_t contextBytes(const SelectionContext& c) {
+    auto strokeTransport = [](const StrokeTransport& t) {
+        return t.pixels.size() * sizeof(uint32_t) + t.rows.size() * sizeof(Rgb) + cubeMapBytes(t.density);
+    };
+    return sizeof(c) + strokeTransport(c.in) + strokeTransport(c.out);
+}
+}  // namespace
+
+size_t LayersValue::sizeBytes() const {
+    size_t n = sizeof(*this) + cubeMapBytes(*fg_);
+    if (bg_ != fg_) n += cubeMapBytes(*bg_);
+    if (mask_) n += cubeMapBytes(*mask_);
+    if (context_) n += contextBytes(*context_);
+    return n;
+}
+
+size_t ImageValue::sizeBytes() const { return sizeof(*this) + image_.pixels.size() * sizeof(Rgb); }
+
+SceneValue::SceneValue(std::shared_ptr<const Scene> scene, uint64_t contentHash,
+                       std::shared_ptr<const SharedResources> resources, std::string cacheDir)
+    : scene_(std::move(scene)), hash_(contentHash), resources_(std::move(resources)),
+      cacheDir_(std::move(cacheDir)) {
+    if (!scene_ || !resources_) throw Error("a Scene value needs a scene and its resources");
+}
+
+size_t SceneValue::sizeBytes() const {
+    const Scene& s = *scene_;
+    size_t n = sizeof(*this) + sizeof(Scene) + s.positions.size() * sizeof(Vec3) + s.normals.size() * sizeof(Vec3) +
+               s.triangles.size() * sizeof(glm::uvec3) + s.triangleMaterial.size() * sizeof(uint32_t) +
+               s.materials.size() * sizeof(Material) + s.objects.size() * sizeof(SceneObject);
+    return n;
+}
+
+}  // namespace envy::nodes

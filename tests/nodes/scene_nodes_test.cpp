@@ -1,0 +1,228 @@
+// The node types that read a scene (Scene, Select, FillIn, Contrast, Render), end to end on
+// a tiny scene: a sphere over a plane, 24² pixels, a 6·4² light, under a map with a sun.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/envmap/envmap_io.h"
+#include "core/scene/scene_loader.h"
+#include "nodes/evaluator.h"
+#include "nodes/graph_file.h"
+
+namespace envy::nodes {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const Vec3 kSun = glm::normalize(Vec3(0.5f, 1.0f, 0.0f));
+
+/// A folder with the scene, a sun-and-sky map (sky 0.125, sun cap of 25° at 8), and a graph
+/// EnvMap → Select(shadow of the sphere) → FillIn / Contrast / Merge, Scene → Render.
+class SceneGraph : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        dir_ = fs::temp_directory_path() / ("envy-scene-nodes-" + std::to_string(::getpid()));
+        fs::create_directories(dir_ / "cache");
+        std::ofstream(dir_ / "tiny.scene.json") << R"({
+          "format": "envylight-scene", "version": 1,
+          "camera": {"eye": [0, 3, 3], "target": [0, 0, 0], "fov_y_deg": 50, "width": 24, "height": 24},
+          "objects": [{"name": "ball", "primitive": "sphere", "radius": 0.5, "segments": 24,
+                       "transform": {"translate": [0, 0.8, 0]}, "material": {"kd": 0.5}},
+                      {"name": "ground", "primitive": "plane", "size": 6, "material": {"kd": 0.5}}],
+          "transport": {"light_face_res": 4, "samples_per_pixel": 1}})";
+        CubeMap env(8, Rgb(0.125f));
+        for (size_t k = 0; k < env.texelCount(); ++k)
+            if (glm::dot(env.direction(k), kSun) > std::cos(glm::radians(25.0f))) env[k] = Rgb(8.0f);
+        writeEnvMap((dir_ / "sky.exr").string(), env, EnvmapLayout::Cube);
+
+        // Strokes: in on the sphere's shadow, out on lit ground, at their projections.
+        const Scene scene = loadScene((dir_ / "tiny.scene.json").string());
+        auto pixelOf = [&](Vec3 p) {
+            Vec2 px;
+            EXPECT_TRUE(scene.camera.project(p, &px));
+            return json::array({px.x, px.y});
+        };
+        const Vec3 centre(0, 0.8f, 0);
+        const Vec3 shadow = centre - kSun * (centre.y / kSun.y);
+        strokes_ = {{"in", {{{"points", {pixelOf(shadow)}}, {"radius", 1.5}}}},
+                    {"out", {{{"points", {pixelOf({1.4f, 0, 0.9f})}}, {"radius", 1.5}}}}};
+        outPixel_ = pixelOf({1.4f, 0, 0.9f});
+    }
+    static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+    static std::string graphText() {
+        json g = {{"format", "envylight-graph"},
+                  {"version", 1},
+                  {"nodes",
+                   {{{"id", "scene"}, {"type", "envy.Scene"}, {"params", {{"file", "tiny.scene.json"}, {"cache_dir", "cache"}}}},
+                    {{"id", "env"}, {"type", "envy.EnvMap"}, {"params", {{"file", "sky.exr"}, {"face_res", 8}}}},
+                    {{"id", "sel"}, {"type", "envy.Select"}, {"params", {{"strokes", strokes_}, {"kind", "shadow"}}}},
+                    {{"id", "fill"}, {"type", "envy.FillIn"}},
+                    {{"id", "con"}, {"type", "envy.Contrast"}, {"params", {{"alpha", 0.0}}}},
+                    {{"id", "merge"}, {"type", "envy.Merge"}},
+                    {{"id", "render"}, {"type", "envy.Render"}, {"params", {{"terms", 96}}}}}},
+                  {"connections",
+                   {{{"from", "env.envmap"}, {"to", "sel.envmap"}},
+                    {{"from", "scene.scene"}, {"to", "sel.scene"}},
+                    {{"from", "sel.layers"}, {"to", "fill.layers"}},
+                    {{"from", "sel.layers"}, {"to", "con.layers"}},
+                    {{"from", "sel.layers"}, {"to", "merge.layers"}},
+                    {{"from", "scene.scene"}, {"to", "render.scene"}},
+                    {{"from", "sel.layers"}, {"to", "render.layers"}}}}};
+        return g.dump(2);
+    }
+
+    void SetUp() override { graph_ = std::make_unique<Graph>(builtinNodeRegistry(), parseGraph(graphText(), "g.envy", dir_.string())); }
+
+    std::shared_ptr<const LayersValue> layers(const std::string& node) {
+        return valueAs<LayersValue>(ev_.evaluate(graph_->data(), node, "layers", 1));
+    }
+    const ImageRgb& image() {
+        lastImage_ = valueAs<ImageValue>(ev_.evaluate(graph_->data(), "render", "image", 1));
+        return lastImage_->image();
+    }
+    /// Mean colour of the out stroke's 3×3 pixels.
+    Rgb outMean(const ImageRgb& img) const {
+        Rgb s(0);
+        const int x = int(outPixel_[0].get<float>()), y = int(outPixel_[1].get<float>());
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) s += img.at(x + dx, y + dy);
+        return s / 9.0f;
+    }
+
+    static inline fs::path dir_;
+    static inline json strokes_;
+    static inline json outPixel_;
+    std::unique_ptr<Graph> graph_;
+    Evaluator ev_;
+    std::shared_ptr<const ImageValue> lastImage_;
+};
+
+TEST_F(SceneGraph, SelectSplitsExactlyAndFindsTheSun) {
+    auto env = valueAs<EnvMapValue>(ev_.evaluate(graph_->data(), "env", "envmap", 1));
+    auto merged = valueAs<EnvMapValue>(ev_.evaluate(graph_->data(), "merge", "envmap", 1));
+    for (size_t k = 0; k < env->map().texelCount(); ++k) ASSERT_EQ(merged->map()[k], env->map()[k]) << k;  // L = Lf + Lb
+    auto l = layers("sel");
+    const size_t sun = env->map().texelIndexOf(kSun), ground = env->map().texelIndexOf(Vec3(0, -1, 0));
+    EXPECT_EQ(l->foreground()[sun], env->map()[sun]);  // the light the shadow lacks
+    EXPECT_EQ(l->foreground()[ground], Rgb(0));
+    ASSERT_TRUE(l->selectionMask());
+    ASSERT_TRUE(l->context());
+    EXPECT_EQ(l->context()->kind, FeatureKind::Shadow);
+    auto delta = valueAs<EnvMapValue>(ev_.evaluate(graph_->data(), "sel", "delta", 1));
+    EXPECT_GT(delta->map()[sun].r, 0.0f);  // −Δ > 0 at the sun: the red channel of the view
+}
+
+TEST_F(SceneGraph, TheTransportIsComputedOnceAndShared) {
+    layers("sel");
+    // A second selection with another ε, and a render, on the same scene.
+    graph_->addNode("envy.Select", "sel2");
+    graph_->setParam("sel2", "strokes", JsonBlob(strokes_));
+    graph_->setParam("sel2", "kind", std::string("shadow"));
+    graph_->setParam("sel2", "eps_scale", 2.0);
+    graph_->connect({"env", "envmap"}, {"sel2", "envmap"});
+    graph_->connect({"scene", "scene"}, {"sel2", "scene"});
+    layers("sel2");
+    image();
+    size_t transports = 0;
+    for (const auto& e : fs::directory_iterator(dir_ / "cache")) transports += e.path().extension() == ".envt";
+    EXPECT_EQ(transports, 1u);
+    auto s = valueAs<SceneValue>(ev_.evaluate(graph_->data(), "scene", "scene", 1));
+    EXPECT_EQ(s->resources().makeCount(), 2u);  // one exact transport, one compressed
+}
+
+TEST_F(SceneGraph, RenderIsLinearInTheLayers) {
+    const ImageRgb sum = image();
+    graph_->setParam("render", "show", std::string("foreground"));
+    const ImageRgb fg = image();
+    EXPECT_EQ(lastImage_->layer(), ImageLayer::Foreground);
+    graph_->setParam("render", "show", std::string("background"));
+    const ImageRgb bg = image();
+    graph_->disconnect({"render", "layers"});
+    graph_->connect({"env", "envmap"}, {"render", "envmap"});
+    graph_->setParam("render", "show", std::string("sum"));
+    const ImageRgb direct = image();
+    float peak = 0;
+    for (size_t p = 0; p < sum.pixels.size(); ++p) {
+        peak = std::max(peak, sum.pixels[p].g);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(fg.pixels[p][c] + bg.pixels[p][c], sum.pixels[p][c], 1e-3f * (1 + sum.pixels[p][c])) << p;
+            EXPECT_NEAR(direct.pixels[p][c], sum.pixels[p][c], 1e-3f * (1 + sum.pixels[p][c])) << p;
+        }
+    }
+    EXPECT_GT(peak, 0.1f);
+    // The out stroke sees the sun: its foreground render is most of its light.
+    EXPECT_GT(outMean(fg).g, 0.5f * outMean(sum).g);
+}
+
+TEST_F(SceneGraph, ContrastKeepsTheOutStroke) {
+    const Rgb before = outMean(image());
+    graph_->disconnect({"render", "layers"});
+    graph_->connect({"con", "layers"}, {"render", "layers"});
+    const Rgb after = outMean(image());  // α = 0: the sun is gone, β lifts the sky to make up for it
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], before[c], 0.02f * before[c]);
+    auto con = layers("con");
+    EXPECT_EQ(con->foreground().integral(), Rgb(0));
+}
+
+TEST_F(SceneGraph, FillInKeepsTheSumAndSwapLosesTheMask) {
+    auto sel = layers("sel"), fill = layers("fill");
+    for (size_t k = 0; k < sel->foreground().texelCount(); ++k)
+        ASSERT_EQ(fill->foreground()[k] + fill->background()[k], sel->foreground()[k] + sel->background()[k]) << k;
+    graph_->addNode("envy.Swap", "swap");
+    graph_->addNode("envy.FillIn", "fill2");
+    graph_->connect({"sel", "layers"}, {"swap", "layers"});
+    graph_->connect({"swap", "layers"}, {"fill2", "layers"});
+    EXPECT_THROW(layers("fill2"), NodeError);
+}
+
+TEST_F(SceneGraph, TranslateHighlightMovesTheLayerByTheAmountAsked) {
+    // Reference on the lit ground, target on the ball's sunny side: some rotation R.
+    json strokes = {{"reference", strokes_["out"]}, {"target", {{{"points", {outPixel_}}, {"radius", 1.5}}}}};
+    const Scene scene = loadScene((dir_ / "tiny.scene.json").string());
+    Vec2 ball;
+    ASSERT_TRUE(scene.camera.project(Vec3(0.3f, 1.15f, 0.2f), &ball));
+    strokes["target"][0]["points"] = {{ball.x, ball.y}};
+    graph_->addNode("envy.TranslateHighlight", "move");
+    graph_->setParam("move", "strokes", JsonBlob(strokes));
+    graph_->connect({"sel", "layers"}, {"move", "layers"});
+    graph_->connect({"scene", "scene"}, {"move", "scene"});
+    auto in = layers("sel");
+    auto all = layers("move");
+    const Rgb e0 = in->foreground().integral(), e1 = all->foreground().integral();
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(e1[c], e0[c], 1e-4f * e0[c]);  // a rotation keeps energy
+    const Vec3 d0 = in->foreground().brightestDirection(), d1 = all->foreground().brightestDirection();
+    EXPECT_LT(glm::dot(d0, d1), 0.999f);  // it moved
+    graph_->setParam("move", "amount", 0.0);
+    auto none = layers("move");
+    for (size_t k = 0; k < in->foreground().texelCount(); ++k) ASSERT_EQ(none->foreground()[k], in->foreground()[k]) << k;
+    for (size_t k = 0; k < in->background().texelCount(); ++k) ASSERT_EQ(none->background()[k], in->background()[k]) << k;
+}
+
+TEST_F(SceneGraph, StrokesAreCheckedWhenTheFileLoads) {
+    std::string text = graphText();
+    const std::string from = "\"in\":";
+    text.replace(text.find(from), from.size(), "\"inn\":");
+    try {
+        parseGraph(text, "g.envy", dir_.string());
+        FAIL();
+    } catch (const GraphFileError& e) {
+        EXPECT_EQ(e.where(), "g.envy: /nodes/2/params/strokes");
+        EXPECT_NE(e.what_only().find("node 'sel': parameter 'strokes':"), std::string::npos) << e.what();
+        EXPECT_NE(e.what_only().find("inn"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(SceneGraph, SavesAndReloadsByteIdentically) {
+    saveGraph(graph_->data(), (dir_ / "a.envy").string());
+    saveGraph(loadGraph((dir_ / "a.envy").string()), (dir_ / "b.envy").string());
+    std::ifstream a(dir_ / "a.envy"), b(dir_ / "b.envy");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+}
+
+}  // namespace
+}  // namespace envy::nodes
