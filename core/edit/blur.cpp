@@ -209,12 +209,12 @@ void gatherGroups(std::span<const uint32_t> dest,
         sw[g] = sr[g] = sg[g] = sb[g] = simd::splat(0);
     }
     // Fully unrolled so the G accumulator sets stay in registers.
-    for (const auto& [first, count] : spans)
-        for (const PackedTexel& p : std::span<const PackedTexel>(first, count))
+    for (const auto& [first, count] : spans) {
+        for (const PackedTexel& p : std::span<const PackedTexel>(first, count)) {
 #pragma GCC unroll 2
             for (int g = 0; g < G; ++g) {
                 const simd::fv ex = dx[g] - p.x, ey = dy[g] - p.y, ez = dz[g] - p.z;
-                // κ(ω·ω' − 1) = −κ|ω − ω'|²/2, free of cancellation for small angles.
+                // κ(ω·ω' − 1) = −κ|ω − ω'|²/2, free of cancellation for small angles, and
                 // e^{−κu/2} = 2^{−κu·log₂e/2}: p.scale folds both constants.
                 const simd::fv w = simd::exp2NonPositive(p.scale * (ex * ex + ey * ey + ez * ez));
                 sw[g] += w * p.omega;
@@ -222,6 +222,8 @@ void gatherGroups(std::span<const uint32_t> dest,
                 sg[g] += w * p.g;
                 sb[g] += w * p.b;
             }
+        }
+    }
     for (size_t q = 0; q < dest.size(); ++q) {
         const int g = int(q / simd::kWidth), l = int(q % simd::kWidth);
         const uint32_t k = dest[q];

@@ -69,6 +69,7 @@ const CubeGeometry& CubeGeometry::of(int n) {
 
 CubeMap::CubeMap(int faceRes, Rgb fill) : n_(faceRes) {
     if (faceRes <= 0) throw Error("cube map face resolution must be positive, got " + std::to_string(faceRes));
+    geometry_ = &CubeGeometry::of(faceRes);
     texels_.assign(6 * size_t(faceRes) * size_t(faceRes), fill);
 }
 

@@ -76,7 +76,8 @@ public:
     std::span<Rgb> face(Face f) { return std::span<Rgb>(texels_).subspan(size_t(f) * size_t(n_) * size_t(n_), size_t(n_) * size_t(n_)); }
     std::span<const Rgb> face(Face f) const { return std::span<const Rgb>(texels_).subspan(size_t(f) * size_t(n_) * size_t(n_), size_t(n_) * size_t(n_)); }
 
-    const CubeGeometry& geometry() const { return CubeGeometry::of(n_); }
+    /// The shared tables of this resolution (looked up once per map, not per call).
+    const CubeGeometry& geometry() const { return geometry_ ? *geometry_ : CubeGeometry::of(n_); }
     Vec3 direction(size_t k) const { return geometry().directions[k]; }
     float solidAngle(size_t k) const { return geometry().solidAngles[k]; }
 
@@ -104,6 +105,7 @@ public:
 
 private:
     int n_ = 0;
+    const CubeGeometry* geometry_ = nullptr;  // tables are never freed, so copies may share it
     std::vector<Rgb> texels_;
 };
 

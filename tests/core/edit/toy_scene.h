@@ -55,7 +55,8 @@ inline void shadeRow(std::span<Rgb> row, int n, const Vec3& p, const Vec3& norma
 
 /// A unit sphere at the origin seen by an orthographic camera looking down −Z, filling a
 /// size×size image (x right = +X, y down = −Y). Pixels off the sphere see the map
-/// straight behind (weight 1 on the −Z... view texel, as the transport convention says).
+/// straight ahead (weight 1 on the texel of the view direction −Z, as transport_source.h
+/// says).
 inline std::unique_ptr<InMemoryTransport> sphereScene(int size, int lightRes, const ToyMaterial& m,
                                                       int sub = 3) {
     auto t = std::make_unique<InMemoryTransport>(size, size, lightRes, 1234);
