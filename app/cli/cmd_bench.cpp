@@ -16,6 +16,9 @@
 #include "core/transport/precompute.h"
 #include "core/transport/transport_cache.h"
 #include "core/util/error.h"
+#include "nodes/evaluator.h"
+#include "nodes/graph.h"
+#include "nodes/graph_file.h"
 
 namespace envy::cli {
 
@@ -46,6 +49,31 @@ PrecomputeStats timePrecompute(const Scene& scene) {
 void say(bool json, const char* fmt, const std::string& what) {
     if (!json) std::printf(fmt, what.c_str());
     std::fflush(stdout);
+}
+
+/// graph_update_ms: on graphs/demo.envy, the time from a parameter change to the updated
+/// preview image (the Render node's output), median of \p runs, each to a value not seen
+/// before (a reverted value would be a cache hit, which is not what is measured here).
+nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs) {
+    using namespace envy::nodes;
+    Graph graph(builtinNodeRegistry(), loadGraph(sourcePath("graphs/demo.envy")));
+    graph.setParam("scene", "cache_dir", ParamValue(cacheDir));
+    Evaluator evaluator;
+    evaluator.evaluate(graph.data(), "render", "image", 1);  // warm: transport, PRT, layers
+    auto timeChange = [&](const char* node, const char* param, double base, double step) {
+        std::vector<double> ms;
+        for (int i = 0; i < runs; ++i) {
+            graph.setParam(node, param, ParamValue(base + step * (i + 1)));
+            const auto t = Clock::now();
+            evaluator.evaluate(graph.data(), "render", "image", 1);
+            ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+        }
+        return bench::median(ms);
+    };
+    nlohmann::json out;
+    out["brightness"] = timeChange("sky_tint", "scale", 1.0, 0.01);
+    out["blur"] = timeChange("shadow_blur", "size", 0.02, 0.001);
+    return out;
 }
 
 }  // namespace
@@ -144,6 +172,14 @@ int runBench(const std::vector<std::string>& argv) {
     out["edits"] = edits;
     if (!warning.empty()) out["warnings"].push_back(warning);
 
+    // --- the layer DAG: parameter change → updated preview -----------------------------
+    if (!quick) {
+        say(json, "graph updates on %s…\n", "graphs/demo.envy");
+        out["graph_update_ms"] = benchGraphUpdate(cacheDir, 7);
+    } else {
+        out["graph_update_ms"] = nullptr;  // needs the demo's full transport
+    }
+
     if (json) {
         std::printf("%s\n", out.dump(2).c_str());
     } else {
@@ -159,8 +195,9 @@ int runBench(const std::vector<std::string>& argv) {
             if (out["prt_rel_error"].contains(k))
                 std::printf("  %s terms: %.3f%%", k.c_str(), 100 * out["prt_rel_error"][k].get<double>());
         }
-        std::printf("\nselection             %s ms\nedits                 %s ms\n", out["select_ms"].dump().c_str(),
-                    out["edit_ms"].dump().c_str());
+        std::printf("\nselection             %s ms\nedits                 %s ms\ngraph updates         %s ms\n",
+                    out["select_ms"].dump().c_str(), out["edit_ms"].dump().c_str(),
+                    out["graph_update_ms"].dump().c_str());
     }
     return 0;
 }
