@@ -11,15 +11,6 @@ using nlohmann::json;
 
 namespace {
 
-std::string escapePointerToken(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
 
 /// Builds the DOM from SAX events, refusing an object that repeats a key (nlohmann's own
 /// parser would keep the last value silently, so a misspelled-then-corrected key could hide).
@@ -98,7 +89,7 @@ private:
         std::string p;
         for (size_t i = 0; i + 1 < stack_.size(); ++i) {
             const json& c = *stack_[i].value;
-            p += "/" + (c.is_array() ? std::to_string(c.size() - 1) : escapePointerToken(stack_[i].key));
+            p += "/" + (c.is_array() ? std::to_string(c.size() - 1) : escapePointer(stack_[i].key));
         }
         return p.empty() ? "/" : p;
     }

@@ -14,16 +14,6 @@ using nlohmann::json;
 
 namespace {
 
-/// RFC 6901 escaping of one pointer token.
-std::string escape(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
 
 class Validator {
 public:
@@ -51,7 +41,7 @@ private:
         }
         for (auto it = j.begin(); it != j.end(); ++it)
             if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end())
-                report(ptr + "/" + escape(it.key()), node, "unknown key '" + it.key() + "'" + didYouMean(it.key(), allowed));
+                report(ptr + "/" + escapePointer(it.key()), node, "unknown key '" + it.key() + "'" + didYouMean(it.key(), allowed));
         return true;
     }
 
@@ -123,7 +113,7 @@ private:
             if (!params.is_object()) report(ptr + "/params", id, "expected an object of parameters, found " + describeJson(params));
             else
                 for (auto it = params.begin(); it != params.end(); ++it) {
-                    const std::string at = ptr + "/params/" + escape(it.key());
+                    const std::string at = ptr + "/params/" + escapePointer(it.key());
                     if (const ParamSpec* s = specFor(it.key(), at)) value(*s, it.value(), at, id);
                 }
         }
@@ -134,7 +124,7 @@ private:
                 return;
             }
             for (auto it = keys.begin(); it != keys.end(); ++it) {
-                const std::string at = ptr + "/keys/" + escape(it.key());
+                const std::string at = ptr + "/keys/" + escapePointer(it.key());
                 const ParamSpec* s = specFor(it.key(), at);
                 if (!s) continue;
                 if (s->keyframeable() && n.contains("params") && n["params"].is_object() && n["params"].contains(it.key()))

@@ -83,8 +83,6 @@ std::string describeJson(const nlohmann::json& v) {
     }
 }
 
-namespace {
-/// RFC 6901 escaping of one reference token.
 std::string escapePointer(std::string_view key) {
     std::string out;
     for (char c : key) {
@@ -97,6 +95,8 @@ std::string escapePointer(std::string_view key) {
     }
     return out;
 }
+
+namespace {
 
 std::string range(double lo, double hi) {
     if (std::isinf(hi)) return "at least " + formatNumber(lo);

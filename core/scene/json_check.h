@@ -87,6 +87,9 @@ private:
 /// A number as people write it: "1.5", "1e-06", "300" (six significant digits).
 std::string formatNumber(double v);
 
+/// RFC 6901 escaping of one JSON-pointer reference token ("~" → "~0", "/" → "~1").
+std::string escapePointer(std::string_view key);
+
 /// "an object", "a string", "the number 3"… for "expected X, found Y" messages.
 std::string describeJson(const nlohmann::json& v);
 
