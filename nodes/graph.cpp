@@ -4,6 +4,7 @@
 #include <cctype>
 #include <functional>
 #include <set>
+#include <tuple>
 
 #include "core/util/error.h"
 
@@ -89,6 +90,34 @@ std::vector<std::string> GraphData::downstreamOf(std::string_view id) const {
             if (seen.insert(m).second) stack.push_back(m);
     }
     return {seen.begin(), seen.end()};
+}
+
+std::vector<std::string> GraphData::dataFlowOrder() const {
+    std::map<std::string, size_t> pending;                 // connected inputs not yet placed
+    std::map<std::string, std::vector<std::string>> feeds;  // one entry per connection
+    for (const auto& [id, n] : nodes) pending[id] = 0;
+    for (const auto& [to, from] : inputs) {
+        ++pending[to.node];
+        feeds[from.node].push_back(to.node);
+    }
+    std::set<std::tuple<double, std::string>> ready;
+    auto markReady = [&](const std::string& id) { ready.emplace(nodes.find(id)->second->position.x, id); };
+    for (const auto& [id, count] : pending)
+        if (count == 0) markReady(id);
+    std::vector<std::string> order;
+    while (!ready.empty()) {
+        const std::string id = std::get<1>(*ready.begin());
+        ready.erase(ready.begin());
+        order.push_back(id);
+        for (const std::string& m : feeds[id])
+            if (--pending[m] == 0) markReady(m);
+    }
+    if (order.size() < nodes.size()) {
+        const std::set<std::string> placed(order.begin(), order.end());
+        for (const auto& [id, n] : nodes)
+            if (!placed.count(id)) order.push_back(id);
+    }
+    return order;
 }
 
 std::vector<std::string> GraphData::findCycle() const {

@@ -71,6 +71,10 @@ struct GraphData {
     std::vector<std::string> downstreamOf(std::string_view id) const;
     /// A cycle as node ids (first repeated at the end), or empty if the graph is acyclic.
     std::vector<std::string> findCycle() const;
+    /// Every node id, each after all the nodes that feed it; among nodes ready at the same
+    /// time, left to right in the node editor (position x), then by id. Nodes on a cycle
+    /// (which a validated graph has not) come last, by id.
+    std::vector<std::string> dataFlowOrder() const;
 };
 
 class Graph;

@@ -18,16 +18,26 @@ std::string_view portTypeName(PortType t) {
 
 size_t cubeMapBytes(const CubeMap& m) { return sizeof(CubeMap) + m.texelCount() * sizeof(Rgb); }
 
-EnvMapValue::EnvMapValue(std::shared_ptr<const CubeMap> map) : map_(std::move(map)) {
-    if (!map_) throw Error("an EnvMap value needs a map");
+EnvMapValue::EnvMapValue(std::shared_ptr<const LinearMap> map) : map_(std::move(map)) {
+    if (!map_ || map_->terms().empty()) throw Error("an EnvMap value needs a map");
 }
 
-size_t EnvMapValue::sizeBytes() const { return sizeof(*this) + cubeMapBytes(*map_); }
+size_t EnvMapValue::sizeBytes() const { return sizeof(*this) + map_->sizeBytes(); }
+
+namespace {
+std::shared_ptr<const LinearMap> linearOf(std::shared_ptr<const CubeMap> map) {
+    return map ? LinearMap::of(std::move(map)) : nullptr;
+}
+}  // namespace
 
 LayersValue::LayersValue(std::shared_ptr<const CubeMap> fg, std::shared_ptr<const CubeMap> bg,
                          std::shared_ptr<const SelectionContext> context, std::shared_ptr<const CubeMap> mask)
+    : LayersValue(linearOf(std::move(fg)), linearOf(std::move(bg)), std::move(context), std::move(mask)) {}
+
+LayersValue::LayersValue(std::shared_ptr<const LinearMap> fg, std::shared_ptr<const LinearMap> bg,
+                         std::shared_ptr<const SelectionContext> context, std::shared_ptr<const CubeMap> mask)
     : fg_(std::move(fg)), bg_(std::move(bg)), context_(std::move(context)), mask_(std::move(mask)) {
-    if (!fg_ || !bg_) throw Error("a Layers value needs both layers");
+    if (!fg_ || !bg_ || fg_->terms().empty() || bg_->terms().empty()) throw Error("a Layers value needs both layers");
     if (fg_->faceRes() != bg_->faceRes())
         throw Error("foreground (" + std::to_string(fg_->faceRes()) + "²) and background (" +
                     std::to_string(bg_->faceRes()) + "²) layers differ in face resolution");
@@ -40,7 +50,16 @@ std::shared_ptr<const LayersValue> LayersValue::make(Layers&& layers, std::share
                                                std::move(layers.context), std::move(mask));
 }
 
-Layers LayersValue::toLayers() const { return Layers{*fg_, *bg_, context_}; }
+std::shared_ptr<const LayersValue> LayersValue::withLayer(LayerTarget t, std::shared_ptr<const LinearMap> edited) const {
+    const bool fg = t == LayerTarget::Foreground;
+    return std::make_shared<const LayersValue>(fg ? std::move(edited) : fg_, fg ? bg_ : std::move(edited), context_, mask_);
+}
+
+std::shared_ptr<const LayersValue> LayersValue::withLayer(LayerTarget t, std::shared_ptr<const CubeMap> edited) const {
+    return withLayer(t, LinearMap::of(std::move(edited)));
+}
+
+Layers LayersValue::toLayers() const { return Layers{foreground(), background(), context_}; }
 
 namespace {
 size_t contextBytes(const SelectionContext& c) {
@@ -52,14 +71,18 @@ size_t contextBytes(const SelectionContext& c) {
 }  // namespace
 
 size_t LayersValue::sizeBytes() const {
-    size_t n = sizeof(*this) + cubeMapBytes(*fg_);
-    if (bg_ != fg_) n += cubeMapBytes(*bg_);
+    size_t n = sizeof(*this) + fg_->sizeBytes();
+    if (bg_ != fg_) n += bg_->sizeBytes();
     if (mask_) n += cubeMapBytes(*mask_);
     if (context_) n += contextBytes(*context_);
     return n;
 }
 
-size_t ImageValue::sizeBytes() const { return sizeof(*this) + image_.pixels.size() * sizeof(Rgb); }
+size_t ImageValue::sizeBytes() const {
+    size_t n = sizeof(*this) + image_.pixels.size() * sizeof(Rgb);
+    for (const auto& p : parts_) n += sizeof(*p) + p->pixels.size() * sizeof(Rgb);
+    return n;
+}
 
 SceneValue::SceneValue(std::shared_ptr<const Scene> scene, uint64_t contentHash,
                        std::shared_ptr<const SharedResources> resources, std::string cacheDir)

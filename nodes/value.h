@@ -8,10 +8,12 @@
 #include <cstddef>
 #include <memory>
 #include <string_view>
+#include <vector>
 
 #include "core/edit/layers.h"
 #include "core/envmap/cubemap.h"
 #include "core/image/image.h"
+#include "nodes/linear_map.h"
 
 namespace envy {
 struct Scene;
@@ -47,20 +49,25 @@ using ValuePtr = std::shared_ptr<const Value>;
 /// Bytes held by a cube map's texels.
 size_t cubeMapBytes(const CubeMap& m);
 
-/// An environment map.
+/// An environment map, held as a weighted sum of shared maps (LinearMap) so that edits
+/// which only rescale layers, and the renders of them, need no texel arithmetic.
 class EnvMapValue final : public Value {
 public:
-    explicit EnvMapValue(std::shared_ptr<const CubeMap> map);
-    explicit EnvMapValue(CubeMap map) : EnvMapValue(std::make_shared<const CubeMap>(std::move(map))) {}
+    explicit EnvMapValue(std::shared_ptr<const LinearMap> map);
+    explicit EnvMapValue(std::shared_ptr<const CubeMap> map) : EnvMapValue(LinearMap::of(std::move(map))) {}
+    explicit EnvMapValue(CubeMap map) : EnvMapValue(LinearMap::of(std::move(map))) {}
     static constexpr PortType kType = PortType::EnvMap;
     PortType type() const override { return kType; }
     size_t sizeBytes() const override;
 
-    const CubeMap& map() const { return *map_; }
-    const std::shared_ptr<const CubeMap>& mapPtr() const { return map_; }
+    /// The map's texels (summed on first use).
+    const CubeMap& map() const { return map_->map(); }
+    const std::shared_ptr<const CubeMap>& mapPtr() const { return map_->mapPtr(); }
+    /// The map as weights over basis maps.
+    const std::shared_ptr<const LinearMap>& linear() const { return map_; }
 
 private:
-    std::shared_ptr<const CubeMap> map_;
+    std::shared_ptr<const LinearMap> map_;
 };
 
 /// A split of an environment map into foreground and background layers (§3.1: L = Lf + Lb),
@@ -74,16 +81,28 @@ public:
     /// describes).
     LayersValue(std::shared_ptr<const CubeMap> fg, std::shared_ptr<const CubeMap> bg,
                 std::shared_ptr<const SelectionContext> context = nullptr, std::shared_ptr<const CubeMap> mask = nullptr);
+    /// The same from layers held as weighted sums (LinearMap).
+    LayersValue(std::shared_ptr<const LinearMap> fg, std::shared_ptr<const LinearMap> bg,
+                std::shared_ptr<const SelectionContext> context, std::shared_ptr<const CubeMap> mask);
     /// Takes core/edit's Layers (moving its maps), keeping \p mask.
     static std::shared_ptr<const LayersValue> make(Layers&& layers, std::shared_ptr<const CubeMap> mask);
     static constexpr PortType kType = PortType::Layers;
     PortType type() const override { return kType; }
     size_t sizeBytes() const override;
 
-    const CubeMap& foreground() const { return *fg_; }
-    const CubeMap& background() const { return *bg_; }
-    const std::shared_ptr<const CubeMap>& foregroundPtr() const { return fg_; }
-    const std::shared_ptr<const CubeMap>& backgroundPtr() const { return bg_; }
+    /// The layers' texels (each summed on first use).
+    const CubeMap& foreground() const { return fg_->map(); }
+    const CubeMap& background() const { return bg_->map(); }
+    const std::shared_ptr<const CubeMap>& foregroundPtr() const { return fg_->mapPtr(); }
+    const std::shared_ptr<const CubeMap>& backgroundPtr() const { return bg_->mapPtr(); }
+    /// The layers as weights over basis maps.
+    const std::shared_ptr<const LinearMap>& foregroundLinear() const { return fg_; }
+    const std::shared_ptr<const LinearMap>& backgroundLinear() const { return bg_; }
+    const std::shared_ptr<const LinearMap>& linear(LayerTarget t) const { return t == LayerTarget::Foreground ? fg_ : bg_; }
+    /// These layers with layer \p t replaced by \p edited; the other layer (shared, not
+    /// copied), the context and the mask are kept.
+    std::shared_ptr<const LayersValue> withLayer(LayerTarget t, std::shared_ptr<const LinearMap> edited) const;
+    std::shared_ptr<const LayersValue> withLayer(LayerTarget t, std::shared_ptr<const CubeMap> edited) const;
     const std::shared_ptr<const SelectionContext>& context() const { return context_; }
     /// Per channel, 1 where the selection moved a texel to the foreground; null if unknown.
     const std::shared_ptr<const CubeMap>& selectionMask() const { return mask_; }
@@ -91,7 +110,7 @@ public:
     Layers toLayers() const;
 
 private:
-    std::shared_ptr<const CubeMap> fg_, bg_;
+    std::shared_ptr<const LinearMap> fg_, bg_;
     std::shared_ptr<const SelectionContext> context_;
     std::shared_ptr<const CubeMap> mask_;
 };
@@ -103,16 +122,23 @@ enum class ImageLayer : uint8_t { Sum, Foreground, Background };
 class ImageValue final : public Value {
 public:
     ImageValue(ImageRgb image, ImageLayer layer) : image_(std::move(image)), layer_(layer) {}
+    /// An image composed from \p parts (renders of basis maps, LinearMap), which it keeps
+    /// alive — and counts — so that a later render can re-compose them.
+    ImageValue(ImageRgb image, ImageLayer layer, std::vector<std::shared_ptr<const ImageRgb>> parts)
+        : image_(std::move(image)), layer_(layer), parts_(std::move(parts)) {}
     static constexpr PortType kType = PortType::Image;
     PortType type() const override { return kType; }
     size_t sizeBytes() const override;
 
     const ImageRgb& image() const { return image_; }
     ImageLayer layer() const { return layer_; }
+    /// The renders this image was composed from (empty if it was not composed).
+    const std::vector<std::shared_ptr<const ImageRgb>>& parts() const { return parts_; }
 
 private:
     ImageRgb image_;
     ImageLayer layer_;
+    std::vector<std::shared_ptr<const ImageRgb>> parts_;
 };
 
 /// A scene. Its heavy companions — the transport matrix (precomputed once per

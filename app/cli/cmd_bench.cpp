@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "app/cli/args.h"
@@ -54,10 +56,17 @@ void say(bool json, const char* fmt, const std::string& what) {
 /// graph_update_ms: on graphs/demo.envy, the time from a parameter change to the updated
 /// preview image (the Render node's output), median of \p runs, each to a value not seen
 /// before (a reverted value would be a cache hit, which is not what is measured here).
+/// The last stage is the sky's Brightness; a Contrast is inserted after it to time a
+/// contrast change there too. Both should only re-compose the layers' renders; the blur,
+/// and the selection's ε, re-evaluate every node downstream and multiply the transport.
 nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs) {
     using namespace envy::nodes;
     Graph graph(builtinNodeRegistry(), loadGraph(sourcePath("graphs/demo.envy")));
     graph.setParam("scene", "cache_dir", ParamValue(cacheDir));
+    graph.addNode("envy.Contrast", "bench_contrast");
+    graph.disconnect({"sky_merge", "layers"});
+    graph.connect({"sky_tint", "layers"}, {"bench_contrast", "layers"});
+    graph.connect({"bench_contrast", "layers"}, {"sky_merge", "layers"});
     Evaluator evaluator;
     evaluator.evaluate(graph.data(), "render", "image", 1);  // warm: transport, PRT, layers
     auto timeChange = [&](const char* node, const char* param, double base, double step) {
@@ -72,22 +81,119 @@ nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs) {
     };
     nlohmann::json out;
     out["brightness"] = timeChange("sky_tint", "scale", 1.0, 0.01);
+    out["contrast"] = timeChange("bench_contrast", "alpha", 1.0, 0.01);
     out["blur"] = timeChange("shadow_blur", "size", 0.02, 0.001);
+    out["select_eps"] = timeChange("sky_select", "eps_scale", 1.0, 0.01);
     return out;
+}
+
+/// The precompute at the demo's settings (\p built: the cache was just made, in
+/// \p buildSeconds) and at the paper's (full runs only).
+void benchPrecompute(const Scene& scene, bool built, double buildSeconds, bool quick, bool json, nlohmann::json& out) {
+    PrecomputeStats demo = built ? PrecomputeStats{} : timePrecompute(scene);
+    if (built) demo.seconds = buildSeconds;
+    out["precompute_s"] = demo.seconds;
+    out["precompute"] = {{"width", scene.camera.width},
+                         {"light_face_res", scene.transport.lightFaceRes},
+                         {"samples_per_pixel", scene.transport.samplesPerPixel},
+                         {"occlusion_rays", demo.occlusionRays},
+                         {"rays_per_s", demo.raysPerSecond()},
+                         {"note", built ? "cache built (rows written to disk)" : "rows traced and discarded"}};
+    out["precompute_paper_s"] = nullptr;
+    if (quick) return;
+    Scene paper = scene;
+    paper.transport.lightFaceRes = 64;
+    say(json, "precompute (%s settings: 256², 6×64², 9 spp)…\n", "paper");
+    const PrecomputeStats s = timePrecompute(paper);
+    out["precompute_paper_s"] = s.seconds;
+    out["precompute_paper"] = {{"occlusion_rays", s.occlusionRays}, {"rays_per_s", s.raysPerSecond()}};
+}
+
+/// Relight at the paper's settings, on a synthetic transport of the paper's size.
+void benchRelight(const std::vector<bench::NamedMap>& maps, const bench::BenchSettings& settings, bool quick,
+                  nlohmann::json& out) {
+    const int paperPixels = quick ? 64 : 256, paperN = quick ? 8 : 64;
+    const SyntheticTransport synthetic(paperPixels, paperPixels, paperN);
+    bench::BenchSettings timing = settings;
+    timing.errorTerms = {};
+    nlohmann::json relight = bench::runBench(synthetic, std::span(maps).first(1), timing);
+    for (const char* k : {"relight_ms", "relight_dense_ms", "relight_bound_ms", "cache_mb"}) out[k] = relight[k];
+    out["relight"] = relight;
+}
+
+/// Selection and every edit (core/edit/edit_benchmark.h).
+void benchSelectionAndEdits(bool quick, nlohmann::json& out) {
+    bench::EditBenchmarkOptions options;
+    if (quick) {
+        options.editFaceRes = 16;
+        options.lightFaceRes = 4;
+        options.imageSize = 32;
+        options.strokePixels = 40;
+        options.repeats = 2;
+        options.blurK = {10, 1000};
+    }
+    nlohmann::json edits = bench::benchEdits(options);
+    out["select_ms"] = edits["select_ms"];
+    out["edit_ms"] = edits["edit_ms"];
+    out["edits"] = edits;
+}
+
+/// The sections named by --only ("" = all of them); throws envy::Error for an unknown one.
+std::set<std::string> benchSections(const std::string& only) {
+    const std::set<std::string> all = {"precompute", "relight", "error", "edits", "graph"};
+    if (only.empty()) return all;
+    std::set<std::string> out;
+    std::stringstream list(only);
+    for (std::string s; std::getline(list, s, ',');) {
+        if (!all.count(s))
+            throw Error("bench", "--only: unknown section '" + s + "' (sections: precompute, relight, error, edits, graph)");
+        out.insert(s);
+    }
+    return out;
+}
+
+/// The human-readable summary of what was measured.
+void printSummary(const nlohmann::json& out, const std::vector<int>& errorTerms) {
+    const bool quick = out["quick"].get<bool>();
+    if (out.contains("precompute_s")) {
+        std::printf("\nprecompute            %.1f s (%s settings)", out["precompute_s"].get<double>(), quick ? "quick" : "demo");
+        if (!out["precompute_paper_s"].is_null()) std::printf(", %.1f s (paper settings)", out["precompute_paper_s"].get<double>());
+    }
+    if (out.contains("relight_ms"))
+        std::printf("\nrelight (PRT)         %.2f ms   dense exact %.1f ms   bound %.2f ms   cache %.0f MB",
+                    out["relight_ms"].get<double>(), out["relight_dense_ms"].get<double>(),
+                    out["relight_bound_ms"].get<double>(), out["cache_mb"].get<double>());
+    if (out.contains("prt_rel_error")) {
+        std::printf("\nPRT relative L2 error");
+        for (int terms : errorTerms) {
+            const std::string k = std::to_string(terms);
+            if (out["prt_rel_error"].contains(k))
+                std::printf("  %s terms: %.3f%%", k.c_str(), 100 * out["prt_rel_error"][k].get<double>());
+        }
+    }
+    if (out.contains("select_ms"))
+        std::printf("\nselection             %s ms\nedits                 %s ms", out["select_ms"].dump().c_str(),
+                    out["edit_ms"].dump().c_str());
+    if (out.contains("graph_update_ms")) std::printf("\ngraph updates         %s ms", out["graph_update_ms"].dump().c_str());
+    std::printf("\n");
 }
 
 }  // namespace
 
 int runBench(const std::vector<std::string>& argv) {
-    Args args("bench", argv, {{"--cache", 1}}, {"--quick", "--json"});
+    Args args("bench", argv, {{"--cache", 1}, {"--only", 1}}, {"--quick", "--json"});
     if (args.helpRequested()) {
-        std::puts("usage: envylight bench [--quick] [--json] [--cache DIR]\n"
+        std::puts("usage: envylight bench [--quick] [--json] [--cache DIR] [--only SECTION[,SECTION…]]\n"
                   "Measures precompute, relight (wavelet PRT and dense exact), the memory-bandwidth\n"
-                  "bound, PRT error against the exact render, selection and edit times. --quick runs\n"
-                  "tiny versions of everything (seconds; a smoke test); --json prints one JSON object.");
+                  "bound, PRT error against the exact render, selection and edit times, and graph\n"
+                  "updates. --quick runs tiny versions of everything (seconds; a smoke test); --json\n"
+                  "prints one JSON object; --only runs some of the sections precompute, relight,\n"
+                  "error, edits, graph.");
         return 0;
     }
     const bool quick = args.has("--quick"), json = args.has("--json");
+    const std::set<std::string> sections = benchSections(args.get("--only", ""));
+    auto want = [&](const char* section) { return sections.count(section) > 0; };
     std::string cacheDir = args.get("--cache", TransportCache::defaultCacheDir() + "/bench");
     std::filesystem::create_directories(cacheDir);
     nlohmann::json out;
@@ -104,34 +210,6 @@ int runBench(const std::vector<std::string>& argv) {
     std::vector<bench::NamedMap> maps;
     for (const char* name : {"sunset", "forest", "interior"})
         maps.push_back({name, loadEnvMap(sourcePath(std::string("data/samples/hdri/") + name + ".exr"), 128)});
-
-    // --- precompute at the demo's settings, and the paper's ----------------------------
-    say(json, "precompute (%s settings)…\n", quick ? "quick" : "demo");
-    const auto t0 = Clock::now();
-    bool built = false;
-    std::string warning;
-    auto transport = TransportCache::openOrBuild(scene, cacheDir, {}, &built, &warning);
-    PrecomputeStats demoStats = built ? PrecomputeStats{} : timePrecompute(scene);
-    if (built) demoStats.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    out["precompute_s"] = demoStats.seconds;
-    out["precompute"] = {{"width", scene.camera.width},
-                         {"light_face_res", scene.transport.lightFaceRes},
-                         {"samples_per_pixel", scene.transport.samplesPerPixel},
-                         {"occlusion_rays", demoStats.occlusionRays},
-                         {"rays_per_s", demoStats.raysPerSecond()},
-                         {"note", built ? "cache built (rows written to disk)" : "rows traced and discarded"}};
-    if (!quick) {
-        Scene paper = scene;
-        paper.transport.lightFaceRes = 64;
-        say(json, "precompute (%s settings: 256², 6×64², 9 spp)…\n", "paper");
-        const PrecomputeStats s = timePrecompute(paper);
-        out["precompute_paper_s"] = s.seconds;
-        out["precompute_paper"] = {{"occlusion_rays", s.occlusionRays}, {"rays_per_s", s.raysPerSecond()}};
-    } else {
-        out["precompute_paper_s"] = nullptr;
-    }
-
-    // --- relight at the paper's settings (synthetic transport of the paper's size) ------
     bench::BenchSettings settings;
     if (quick) {
         settings.runs = 3;
@@ -139,66 +217,43 @@ int runBench(const std::vector<std::string>& argv) {
         settings.errorTerms = {100, 200, 500, 1000};
         settings.bandwidthArrayBytes = size_t(16) << 20;
     }
-    say(json, "relight (%s)…\n", quick ? "quick" : "paper settings, synthetic transport");
-    const int paperPixels = quick ? 64 : 256, paperN = quick ? 8 : 64;
-    const SyntheticTransport synthetic(paperPixels, paperPixels, paperN);
-    bench::BenchSettings timing = settings;
-    timing.errorTerms = {};
-    nlohmann::json relight = bench::runBench(synthetic, std::span(maps).first(1), timing);
-    for (const char* k : {"relight_ms", "relight_dense_ms", "relight_bound_ms", "cache_mb"}) out[k] = relight[k];
-    out["relight"] = relight;
 
-    // --- PRT error against the exact render, on the real transport ----------------------
-    say(json, "PRT error on the %s transport…\n", "real");
-    nlohmann::json error = bench::benchError(*transport, maps, settings.errorTerms, settings.compression);
-    out["prt_rel_error"] = error["prt_rel_error"];
-    out["prt_rel_error_by_map"] = error["prt_rel_error_by_map"];
-    out["prt_error_transport"] = {{"width", transport->width()}, {"light_face_res", transport->lightFaceRes()}};
-
-    // --- selection and edits -------------------------------------------------------------
-    say(json, "selection and edits…\n", "");
-    bench::EditBenchmarkOptions editOptions;
-    if (quick) {
-        editOptions.editFaceRes = 16;
-        editOptions.lightFaceRes = 4;
-        editOptions.imageSize = 32;
-        editOptions.strokePixels = 40;
-        editOptions.repeats = 2;
-        editOptions.blurK = {10, 1000};
+    std::string warning;
+    std::shared_ptr<const TransportSource> transport;
+    if (want("precompute") || want("error")) {
+        if (want("precompute")) say(json, "precompute (%s settings)…\n", quick ? "quick" : "demo");
+        const auto t0 = Clock::now();
+        bool built = false;
+        transport = TransportCache::openOrBuild(scene, cacheDir, {}, &built, &warning);
+        const double buildSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (want("precompute")) benchPrecompute(scene, built, buildSeconds, quick, json, out);
     }
-    nlohmann::json edits = bench::benchEdits(editOptions);
-    out["select_ms"] = edits["select_ms"];
-    out["edit_ms"] = edits["edit_ms"];
-    out["edits"] = edits;
+    if (want("relight")) {
+        say(json, "relight (%s)…\n", quick ? "quick" : "paper settings, synthetic transport");
+        benchRelight(maps, settings, quick, out);
+    }
+    if (want("error")) {
+        say(json, "PRT error on the %s transport…\n", "real");
+        nlohmann::json error = bench::benchError(*transport, maps, settings.errorTerms, settings.compression);
+        out["prt_rel_error"] = error["prt_rel_error"];
+        out["prt_rel_error_by_map"] = error["prt_rel_error_by_map"];
+        out["prt_error_transport"] = {{"width", transport->width()}, {"light_face_res", transport->lightFaceRes()}};
+    }
+    if (want("edits")) {
+        say(json, "selection and edits…\n", "");
+        benchSelectionAndEdits(quick, out);
+    }
     if (!warning.empty()) out["warnings"].push_back(warning);
-
-    // --- the layer DAG: parameter change → updated preview -----------------------------
-    if (!quick) {
-        say(json, "graph updates on %s…\n", "graphs/demo.envy");
-        out["graph_update_ms"] = benchGraphUpdate(cacheDir, 7);
-    } else {
-        out["graph_update_ms"] = nullptr;  // needs the demo's full transport
+    if (want("graph")) {
+        // The layer DAG: parameter change → updated preview (needs the demo's full transport).
+        if (!quick) say(json, "graph updates on %s…\n", "graphs/demo.envy");
+        out["graph_update_ms"] = quick ? nlohmann::json(nullptr) : benchGraphUpdate(cacheDir, 7);
     }
 
-    if (json) {
+    if (json)
         std::printf("%s\n", out.dump(2).c_str());
-    } else {
-        std::printf("\nprecompute            %.1f s (%s settings)", out["precompute_s"].get<double>(),
-                    quick ? "quick" : "demo");
-        if (!quick) std::printf(", %.1f s (paper settings)", out["precompute_paper_s"].get<double>());
-        std::printf("\nrelight (PRT)         %.2f ms   dense exact %.1f ms   bound %.2f ms   cache %.0f MB\n",
-                    out["relight_ms"].get<double>(), out["relight_dense_ms"].get<double>(),
-                    out["relight_bound_ms"].get<double>(), out["cache_mb"].get<double>());
-        std::printf("PRT relative L2 error");
-        for (int terms : settings.errorTerms) {
-            const std::string k = std::to_string(terms);
-            if (out["prt_rel_error"].contains(k))
-                std::printf("  %s terms: %.3f%%", k.c_str(), 100 * out["prt_rel_error"][k].get<double>());
-        }
-        std::printf("\nselection             %s ms\nedits                 %s ms\ngraph updates         %s ms\n",
-                    out["select_ms"].dump().c_str(), out["edit_ms"].dump().c_str(),
-                    out["graph_update_ms"].dump().c_str());
-    }
+    else
+        printSummary(out, settings.errorTerms);
     return 0;
 }
 

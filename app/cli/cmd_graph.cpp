@@ -240,7 +240,9 @@ int runGraphInfo(const std::string& path) {
     std::printf("  frames:      %d-%d (%d frame%s)\n", g.frames.start, g.frames.end, g.frames.end - g.frames.start + 1,
                 g.frames.end == g.frames.start ? "" : "s");
     std::printf("  nodes:       %zu\n", g.nodes.size());
-    for (const auto& [id, n] : g.nodes) {
+    // Upstream first, as data flows (the file and the map keep nodes by id).
+    for (const std::string& id : g.dataFlowOrder()) {
+        const std::shared_ptr<const Node>& n = g.nodes.find(id)->second;
         std::string keyed;
         for (size_t i = 0; i < n->type->params.size(); ++i)
             if (n->params[i].isAnimated()) keyed += (keyed.empty() ? "" : "; ") + keyframedSummary(n->type->params[i], n->params[i]);

@@ -27,17 +27,16 @@ Layers adjustBrightness(const Layers& layers, const Rgb& alpha, LayerTarget targ
     return withLayer(layers, target, layers.layer(target) * alpha);
 }
 
-ContrastResult adjustContrast(const Layers& layers, const Rgb& alpha, LayerTarget target) {
-    if (!layers.context || layers.context->out.rows.empty())
+ContrastFactors contrastFactors(const CubeMap& target, const CubeMap& other, const SelectionContext& context,
+                                const Rgb& alpha) {
+    if (context.out.rows.empty())
         throw Error("contrast", "needs the selection's out stroke (layers without a selection context)");
-    const StrokeTransport& out = layers.context->out;
-    const LayerTarget other =
-        target == LayerTarget::Foreground ? LayerTarget::Background : LayerTarget::Foreground;
+    const StrokeTransport& out = context.out;
     // ∫L t̄_out as rendered: the out stroke's mean colour under each layer.
-    const Rgb scaled = renderWithRows(out.rows, mapAtLightResolution(layers.layer(target), out.lightFaceRes));
-    const Rgb kept = renderWithRows(out.rows, mapAtLightResolution(layers.layer(other), out.lightFaceRes));
+    const Rgb scaled = renderWithRows(out.rows, mapAtLightResolution(target, out.lightFaceRes));
+    const Rgb kept = renderWithRows(out.rows, mapAtLightResolution(other, out.lightFaceRes));
 
-    ContrastResult r;
+    ContrastFactors r;
     r.alpha = alpha;
     std::ostringstream note;
     for (int c = 0; c < 3; ++c) {
@@ -65,6 +64,16 @@ ContrastResult adjustContrast(const Layers& layers, const Rgb& alpha, LayerTarge
                 "out "
                 "stroke's mean changes";
     r.note = note.str();
+    return r;
+}
+
+ContrastResult adjustContrast(const Layers& layers, const Rgb& alpha, LayerTarget target) {
+    if (!layers.context)
+        throw Error("contrast", "needs the selection's out stroke (layers without a selection context)");
+    const LayerTarget other =
+        target == LayerTarget::Foreground ? LayerTarget::Background : LayerTarget::Foreground;
+    ContrastResult r;
+    static_cast<ContrastFactors&>(r) = contrastFactors(layers.layer(target), layers.layer(other), *layers.context, alpha);
     r.layers = layers;
     r.layers.layer(target) = layers.layer(target) * alpha;
     r.layers.layer(other) = layers.layer(other) * r.beta;

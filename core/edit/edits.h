@@ -15,14 +15,18 @@ namespace envy {
 /// the feature).
 Layers adjustBrightness(const Layers& layers, const Rgb& alpha, LayerTarget target = LayerTarget::Foreground);
 
-/// The outcome of a contrast edit.
-struct ContrastResult {
-    Layers layers;
+/// The scales of a contrast edit.
+struct ContrastFactors {
     Rgb alpha{1};
     Rgb beta{1};           ///< the other layer's scale, as applied
     Rgb alphaBound{0};     ///< per channel, the largest α with β ≥ 0 (∞ when unbounded)
     bool clamped = false;  ///< β would have been negative somewhere and was set to 0
     std::string note;      ///< why the out stroke could not be kept, when it could not
+};
+
+/// The outcome of a contrast edit: the factors and the scaled layers.
+struct ContrastResult : ContrastFactors {
+    Layers layers;
 };
 
 /// Contrast (§3.2): L'_t = α·L_t, L'_o = β·L_o with
@@ -35,6 +39,11 @@ struct ContrastResult {
 /// result says so. Needs layers.context (throws envy::Error otherwise).
 ContrastResult adjustContrast(const Layers& layers, const Rgb& alpha,
                               LayerTarget target = LayerTarget::Foreground);
+/// The factors of adjustContrast() alone, for a caller that applies them itself (the
+/// node graph scales layers by weight, without touching texels): \p target is the layer
+/// scaled by α, \p other the one scaled by β, \p context the selection's.
+ContrastFactors contrastFactors(const CubeMap& target, const CubeMap& other, const SelectionContext& context,
+                                const Rgb& alpha);
 
 /// Rotation of the target layer by \p r (the light at d moves to r·d), energy kept.
 Layers rotateLayer(const Layers& layers, const Mat3& r, LayerTarget target = LayerTarget::Foreground);

@@ -24,10 +24,9 @@ void evaluate(EvalContext& ctx) {
         ctx.setOutput("layers", in);
         return;
     }
-    const bool fg = layerParam(ctx) == LayerTarget::Foreground;
-    auto blurred = std::make_shared<const CubeMap>(blurMap(fg ? in->foreground() : in->background(), 1.0 / size, ctx.progress()));
-    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? blurred : in->foregroundPtr(), fg ? in->backgroundPtr() : blurred,
-                                                          in->context(), in->selectionMask()));
+    const LayerTarget target = layerParam(ctx);
+    auto blurred = std::make_shared<const CubeMap>(blurMap(in->linear(target)->map(), 1.0 / size, ctx.progress()));
+    ctx.setOutput("layers", in->withLayer(target, blurred));
 }
 
 }  // namespace

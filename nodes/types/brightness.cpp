@@ -21,11 +21,9 @@ void evaluate(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
     const Rgb alpha = float(ctx.getFloat("scale")) * ctx.getColor("tint");
     const LayerTarget target = layerParam(ctx);
-    // Only the target layer changes; the other is passed on without a copy.
-    const bool fg = target == LayerTarget::Foreground;
-    auto scaled = std::make_shared<const CubeMap>((fg ? in->foreground() : in->background()) * alpha);
-    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? scaled : in->foregroundPtr(), fg ? in->backgroundPtr() : scaled,
-                                                          in->context(), in->selectionMask()));
+    // Only the target layer's weight changes (LinearMap): no texel is touched, and
+    // envy.Render re-composes the renders it made of the layer's maps.
+    ctx.setOutput("layers", in->withLayer(target, LinearMap::scaled(*in->linear(target), alpha)));
 }
 
 }  // namespace

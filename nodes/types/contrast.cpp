@@ -20,9 +20,14 @@ void declare(NodeDeclBuilder& b) {
 void evaluate(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
     if (!in->context()) throw Error("the layers carry no selection (contrast needs the out stroke): connect them from a Select");
-    ContrastResult r = adjustContrast(in->toLayers(), Rgb(float(ctx.getFloat("alpha"))), layerParam(ctx));
-    if (r.clamped) ctx.warn(r.note);
-    ctx.setOutput("layers", LayersValue::make(std::move(r.layers), in->selectionMask()));
+    const LayerTarget target = layerParam(ctx);
+    const LayerTarget other = target == LayerTarget::Foreground ? LayerTarget::Background : LayerTarget::Foreground;
+    const ContrastFactors f =
+        contrastFactors(in->linear(target)->map(), in->linear(other)->map(), *in->context(), Rgb(float(ctx.getFloat("alpha"))));
+    if (f.clamped) ctx.warn(f.note);
+    // Both layers only change weight (LinearMap): envy.Render re-composes, no transport multiply.
+    auto scaled = in->withLayer(target, LinearMap::scaled(*in->linear(target), f.alpha));
+    ctx.setOutput("layers", scaled->withLayer(other, LinearMap::scaled(*in->linear(other), f.beta)));
 }
 
 }  // namespace

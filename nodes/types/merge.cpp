@@ -15,7 +15,9 @@ void declare(NodeDeclBuilder& b) {
 
 void evaluate(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
-    ctx.setOutput("envmap", std::make_shared<EnvMapValue>(in->foreground() + in->background()));
+    // Kept as the weighted sum of the layers' maps (LinearMap): summed when a consumer
+    // reads the texels, re-composed from per-map renders by envy.Render.
+    ctx.setOutput("envmap", std::make_shared<EnvMapValue>(LinearMap::sum(*in->foregroundLinear(), *in->backgroundLinear())));
 }
 
 }  // namespace

@@ -1,7 +1,16 @@
 // envy.Render: the real-time preview of §4 — the scene relit by the map through the
 // wavelet-compressed transport (Ng et al. 2003), showing the sum or one layer (§3.1's
 // foreground/background renders).
+//
+// Rendering is linear in the light, so the map — held as Σ c_i·B_i over the maps upstream
+// nodes made (nodes/linear_map.h) — renders as Σ c_i·render(B_i). Each basis's render is
+// made once, in one pass over the transport for all bases that lack one, and kept with the
+// basis while this node's output holds it; a brightness or contrast change upstream then
+// only re-composes images (§4's interactive rates without another transport multiply).
 #include "core/prt/relight.h"
+#include "core/scene/scene.h"
+#include "core/transport/background.h"
+#include "core/util/hash.h"
 #include "nodes/registry.h"
 #include "nodes/types/common.h"
 #include "nodes/types/types.h"
@@ -18,29 +27,80 @@ void declare(NodeDeclBuilder& b) {
     b.output("image", PortType::Image);
     b.addEnum("show", {"sum", "foreground", "background"}, "sum").describe("with layers: L = Lf + Lb, Lf or Lb");
     b.addInt("terms", 500, 6, 24576).describe("wavelet terms kept per pixel (§4: 500; 1000 for complex shadows)");
+    b.addEnum("background", {"sharp", "light"}, "sharp")
+        .describe("pixels that miss the scene: the map at its own resolution, or as the transport sees it (light resolution)");
+}
+
+/// The renders of \p bases not yet rendered for \p key, in one pass over the transport.
+void renderMissing(const std::vector<const MapBasis*>& bases, uint64_t key, const CompressedTransport& transport,
+                   const TransportSource* sharpFrom, const Camera& camera, EvalContext& ctx,
+                   std::vector<std::shared_ptr<const ImageRgb>>& parts) {
+    std::vector<size_t> missing;
+    for (size_t i = 0; i < bases.size(); ++i)
+        if (!(parts[i] = bases[i]->findRender(key))) missing.push_back(i);
+    if (missing.empty()) return;
+    std::vector<WaveletLight> lights;
+    lights.reserve(missing.size());
+    for (size_t i : missing) lights.push_back(prepareLight(bases[i]->map(), transport.lightFaceRes()));
+    std::vector<const WaveletLight*> lightPtrs;
+    for (const WaveletLight& l : lights) lightPtrs.push_back(&l);
+    std::vector<ImageRgb> images(missing.size());
+    ctx.checkCancelled();
+    relightInto(transport, lightPtrs, images);
+    for (size_t m = 0; m < missing.size(); ++m) {
+        const size_t i = missing[m];
+        if (sharpFrom) drawSharpBackground(images[m], *sharpFrom, camera, bases[i]->map());
+        parts[i] = std::make_shared<const ImageRgb>(std::move(images[m]));
+        bases[i]->rememberRender(key, parts[i]);
+    }
+}
+
+/// Σ c_i·parts_i.
+ImageRgb compose(const LinearMap& light, const std::vector<std::shared_ptr<const ImageRgb>>& parts) {
+    const auto terms = light.terms();
+    ImageRgb out = *parts[0];
+    if (terms[0].weight != Rgb(1))
+        for (Rgb& p : out.pixels) p *= terms[0].weight;
+    for (size_t i = 1; i < terms.size(); ++i) {
+        const Rgb w = terms[i].weight;
+        const std::vector<Rgb>& src = parts[i]->pixels;
+        for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] += w * src[p];
+    }
+    return out;
 }
 
 void evaluate(EvalContext& ctx) {
     const bool layers = ctx.isConnected("layers"), envmap = ctx.isConnected("envmap");
     if (layers == envmap) throw Error(layers ? "connect layers or envmap, not both" : "connect layers or envmap");
     auto scene = ctx.input<SceneValue>("scene");
+    const std::string& show = ctx.getEnum("show");
+    if (envmap && show != "sum") throw Error("show '" + show + "' needs layers; an envmap renders as 'sum'");
     CompressionSettings settings;
     settings.terms = ctx.getInt("terms");
     auto transport = sceneCompressedTransport(*scene, settings, ctx);
+    const bool sharp = ctx.getEnum("background") == "sharp";
+    auto exact = sharp ? sceneTransport(*scene, ctx) : nullptr;
     ctx.checkCancelled();
-    const std::string& show = ctx.getEnum("show");
+
+    std::shared_ptr<const LinearMap> light;
+    ImageLayer which = ImageLayer::Sum;
     if (envmap) {
-        if (show != "sum") throw Error("show '" + show + "' needs layers; an envmap renders as 'sum'");
-        ctx.setOutput("image", std::make_shared<ImageValue>(relight(*transport, ctx.input<EnvMapValue>("envmap")->map()), ImageLayer::Sum));
-        return;
+        light = ctx.input<EnvMapValue>("envmap")->linear();
+    } else {
+        auto in = ctx.input<LayersValue>("layers");
+        which = show == "foreground" ? ImageLayer::Foreground : show == "background" ? ImageLayer::Background : ImageLayer::Sum;
+        light = which == ImageLayer::Foreground   ? in->foregroundLinear()
+                : which == ImageLayer::Background ? in->backgroundLinear()
+                                                  : LinearMap::sum(*in->foregroundLinear(), *in->backgroundLinear());
     }
-    auto in = ctx.input<LayersValue>("layers");
-    const ImageLayer which = show == "foreground" ? ImageLayer::Foreground : show == "background" ? ImageLayer::Background : ImageLayer::Sum;
-    // Rendering is linear in the light, so the sum is the render of Lf + Lb.
-    const CubeMap& map = which == ImageLayer::Foreground ? in->foreground()
-                         : which == ImageLayer::Background ? in->background()
-                                                           : in->foreground() + in->background();
-    ctx.setOutput("image", std::make_shared<ImageValue>(relight(*transport, map), which));
+    // A basis's render depends on the transport, its compression and the background mode.
+    const uint64_t key = Hasher().str("envy.Render").pod(transport->sourceKey()).pod(settings.hash()).pod(sharp).digest();
+    std::vector<const MapBasis*> bases;
+    for (const LinearMap::Term& t : light->terms()) bases.push_back(t.basis.get());
+    std::vector<std::shared_ptr<const ImageRgb>> parts(bases.size());
+    renderMissing(bases, key, *transport, exact.get(), scene->scene().camera, ctx, parts);
+    ImageRgb image = compose(*light, parts);
+    ctx.setOutput("image", std::make_shared<ImageValue>(std::move(image), which, std::move(parts)));
 }
 
 }  // namespace

@@ -20,11 +20,10 @@ void declare(NodeDeclBuilder& b) {
 
 void evaluate(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
-    const bool fg = layerParam(ctx) == LayerTarget::Foreground;
-    auto turned = std::make_shared<const CubeMap>(rotateMap(fg ? in->foreground() : in->background(), ctx.getRotationMatrix("rotation")));
+    const LayerTarget target = layerParam(ctx);
+    auto turned = std::make_shared<const CubeMap>(rotateMap(in->linear(target)->map(), ctx.getRotationMatrix("rotation")));
     // The background's holes stay where they were, so the mask is still theirs.
-    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? turned : in->foregroundPtr(), fg ? in->backgroundPtr() : turned,
-                                                          in->context(), in->selectionMask()));
+    ctx.setOutput("layers", in->withLayer(target, turned));
 }
 
 }  // namespace

@@ -28,10 +28,9 @@ void evaluate(EvalContext& ctx) {
     }
     std::optional<Vec3> centre;
     if (ctx.getEnum("centre") == "direction") centre = ctx.getDirection("direction");
-    const bool fg = layerParam(ctx) == LayerTarget::Foreground;
-    auto sharp = std::make_shared<const CubeMap>(sharpenMap(fg ? in->foreground() : in->background(), ctx.getFloat("ratio"), centre));
-    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? sharp : in->foregroundPtr(), fg ? in->backgroundPtr() : sharp,
-                                                          in->context(), in->selectionMask()));
+    const LayerTarget target = layerParam(ctx);
+    auto sharp = std::make_shared<const CubeMap>(sharpenMap(in->linear(target)->map(), ctx.getFloat("ratio"), centre));
+    ctx.setOutput("layers", in->withLayer(target, sharp));
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ void declare(NodeDeclBuilder& b) {
 
 void evaluate(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
-    ctx.setOutput("layers", std::make_shared<LayersValue>(in->backgroundPtr(), in->foregroundPtr(), in->context(), nullptr));
+    ctx.setOutput("layers", std::make_shared<LayersValue>(in->backgroundLinear(), in->foregroundLinear(), in->context(), nullptr));
 }
 
 }  // namespace

@@ -41,10 +41,9 @@ void output(EvalContext& ctx, const LayersValue& in, TranslationResult r) {
         return;
     }
     const glm::quat q = glm::slerp(glm::quat(1, 0, 0, 0), glm::normalize(glm::quat_cast(r.rotation)), float(amount));
-    const bool fg = layerParam(ctx) == LayerTarget::Foreground;
-    auto turned = std::make_shared<const CubeMap>(rotateMap(fg ? in.foreground() : in.background(), glm::mat3_cast(q)));
-    ctx.setOutput("layers", std::make_shared<LayersValue>(fg ? turned : in.foregroundPtr(), fg ? in.backgroundPtr() : turned,
-                                                          in.context(), in.selectionMask()));
+    const LayerTarget target = layerParam(ctx);
+    auto turned = std::make_shared<const CubeMap>(rotateMap(in.linear(target)->map(), glm::mat3_cast(q)));
+    ctx.setOutput("layers", in.withLayer(target, turned));
 }
 
 void evaluateHighlight(EvalContext& ctx) {

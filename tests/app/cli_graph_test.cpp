@@ -198,6 +198,10 @@ TEST(CliGraphInfo, ListsNodesKeyframedParametersConnectionsAndFrames) {
     const size_t renderLine = r.out.find("    render ");
     ASSERT_NE(renderLine, std::string::npos) << r.describe();
     EXPECT_FALSE(contains(r.out.substr(renderLine, r.out.find('\n', renderLine) - renderLine), "keyed"));
+    // Listed as data flows, not by id: the scene before the render it feeds.
+    const size_t sceneLine = r.out.find("    scene ");
+    ASSERT_NE(sceneLine, std::string::npos) << r.describe();
+    EXPECT_LT(sceneLine, renderLine) << r.describe();
 }
 
 TEST(CliGraphInfo, ReportsEveryValidationProblemAndExits2) {

@@ -147,5 +147,31 @@ TEST(Graph, FindCycleReportsThePath) {
     EXPECT_EQ(d.findCycle(), (std::vector<std::string>{"a", "b", "c", "a"}));
 }
 
+TEST(Graph, DataFlowOrderPutsEveryNodeAfterItsInputs) {
+    // z → y → x (by id the reverse of the flow), w left of everything but fed by y,
+    // v alone on the far right; y feeds x twice (two inputs).
+    GraphData d;
+    auto node = [&](const char* id, double x) {
+        auto n = std::make_shared<Node>();
+        n->id = id;
+        n->position = {x, 0.0};
+        d.nodes.emplace(id, n);
+    };
+    node("z", 0);
+    node("y", 100);
+    node("x", 200);
+    node("w", -50);
+    node("v", 500);
+    d.inputs[{"y", "in"}] = {"z", "out"};
+    d.inputs[{"x", "a"}] = {"y", "out"};
+    d.inputs[{"x", "b"}] = {"y", "out"};
+    d.inputs[{"w", "in"}] = {"y", "out"};
+    // z and v are ready first: z is further left. After y, w (x = −50) before x (200).
+    EXPECT_EQ(d.dataFlowOrder(), (std::vector<std::string>{"z", "y", "w", "x", "v"}));
+    // Nodes on a cycle still appear, after the rest.
+    d.inputs[{"z", "in"}] = {"x", "out"};
+    EXPECT_EQ(d.dataFlowOrder(), (std::vector<std::string>{"v", "w", "x", "y", "z"}));
+}
+
 }  // namespace
 }  // namespace envy::nodes

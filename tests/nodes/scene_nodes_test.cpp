@@ -159,6 +159,86 @@ TEST_F(SceneGraph, RenderIsLinearInTheLayers) {
     EXPECT_GT(outMean(fg).g, 0.5f * outMean(sum).g);
 }
 
+/// Max over pixels and channels of |a − b| / (1 + |b|).
+float maxRelativeDifference(const ImageRgb& a, const ImageRgb& b) {
+    EXPECT_EQ(a.pixels.size(), b.pixels.size());
+    float worst = 0;
+    for (size_t p = 0; p < a.pixels.size(); ++p)
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(a.pixels[p][c] - b.pixels[p][c]) / (1 + std::abs(b.pixels[p][c])));
+    return worst;
+}
+
+TEST_F(SceneGraph, ScalingALayerRecomposesTheRendersAlreadyMade) {
+    // sel → tint (Brightness) → merge2 → render (envmap), and the same map read back from a
+    // file by a plain EnvMap → direct: the independent render of the summed texels.
+    graph_->addNode("envy.Brightness", "tint");
+    graph_->addNode("envy.Merge", "merge2");
+    graph_->connect({"sel", "layers"}, {"tint", "layers"});
+    graph_->connect({"tint", "layers"}, {"merge2", "layers"});
+    graph_->disconnect({"render", "layers"});
+    graph_->connect({"merge2", "envmap"}, {"render", "envmap"});
+    graph_->setParam("tint", "scale", 2.0);
+    image();
+    const auto before = lastImage_;
+    ASSERT_EQ(before->parts().size(), 2u);  // one render per layer map
+
+    graph_->setParam("tint", "scale", 3.5);
+    graph_->setParam("tint", "tint", glm::dvec3(1.0, 0.5, 0.25));
+    const ImageRgb composed = image();
+    ASSERT_EQ(lastImage_->parts().size(), 2u);
+    for (size_t i = 0; i < 2; ++i) EXPECT_EQ(lastImage_->parts()[i], before->parts()[i]) << "no new transport multiply";
+
+    auto merged = valueAs<EnvMapValue>(ev_.evaluate(graph_->data(), "merge2", "envmap", 1));
+    writeEnvMap((dir_ / "merged.exr").string(), merged->map(), EnvmapLayout::Cube);
+    graph_->addNode("envy.EnvMap", "read");
+    graph_->setParam("read", "file", std::string("merged.exr"));
+    graph_->setParam("read", "face_res", 8);
+    graph_->addNode("envy.Render", "direct");
+    graph_->setParam("direct", "terms", 96);
+    graph_->connect({"read", "envmap"}, {"direct", "envmap"});
+    graph_->connect({"scene", "scene"}, {"direct", "scene"});
+    auto direct = valueAs<ImageValue>(ev_.evaluate(graph_->data(), "direct", "image", 1));
+    ASSERT_EQ(direct->parts().size(), 1u);
+    EXPECT_LT(maxRelativeDifference(composed, direct->image()), 1e-5f);
+    // The edit is visible: the tinted foreground changed the image.
+    EXPECT_GT(maxRelativeDifference(composed, before->image()), 0.01f);
+}
+
+TEST_F(SceneGraph, AContrastChangeRecomposesAndKeepsTheOutStroke) {
+    graph_->disconnect({"render", "layers"});
+    graph_->connect({"con", "layers"}, {"render", "layers"});
+    // α below 1 (β = 1 + (1 − α)·f/b > 0): within the bound, so the out stroke is kept.
+    graph_->setParam("con", "alpha", 0.25);
+    const Rgb low = outMean(image());
+    const auto first = lastImage_;
+    graph_->setParam("con", "alpha", 0.75);
+    const Rgb high = outMean(image());
+    ASSERT_EQ(lastImage_->parts().size(), 2u);
+    for (size_t i = 0; i < 2; ++i) EXPECT_EQ(lastImage_->parts()[i], first->parts()[i]);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(high[c], low[c], 0.02f * low[c]);
+    EXPECT_GT(maxRelativeDifference(lastImage_->image(), first->image()), 0.01f);  // the shadow did change
+}
+
+TEST_F(SceneGraph, TheSharpBackgroundIsDrawnFromTheMap) {
+    // Looking up from the ground: the top rows see the sky at the map's resolution
+    // (8² per face), not the light's (4²).
+    graph_->disconnect({"render", "layers"});
+    graph_->connect({"env", "envmap"}, {"render", "envmap"});
+    const ImageRgb sharp = image();
+    graph_->setParam("render", "background", std::string("light"));
+    const ImageRgb light = image();
+    const Scene scene = loadScene((dir_ / "tiny.scene.json").string());
+    auto env = valueAs<EnvMapValue>(ev_.evaluate(graph_->data(), "env", "envmap", 1));
+    // Pixel (0, 0) misses the scene; the sharp render shows the map's box-filtered lookup.
+    Rgb expected(0);
+    for (int v = 0; v < 3; ++v)
+        for (int u = 0; u < 3; ++u) expected += env->map().sampleBilinear(scene.camera.rayDirection((u + 0.5f) / 3, (v + 0.5f) / 3));
+    expected /= 9.0f;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sharp.at(0, 0)[c], expected[c], 1e-5f * (1 + expected[c]));
+    EXPECT_NE(sharp.at(0, 0), light.at(0, 0));
+}
+
 TEST_F(SceneGraph, ContrastKeepsTheOutStroke) {
     const Rgb before = outMean(image());
     graph_->disconnect({"render", "layers"});
