@@ -59,15 +59,19 @@ std::shared_ptr<const LayersValue> LayersValue::withLayer(LayerTarget t, std::sh
     return withLayer(t, LinearMap::of(std::move(edited)));
 }
 
+std::shared_ptr<const LayersValue> LayersValue::holding(std::vector<std::shared_ptr<const StrokeTransport>> held) const {
+    auto out = std::make_shared<LayersValue>(*this);
+    out->held_ = std::move(held);
+    return out;
+}
+
 Layers LayersValue::toLayers() const { return Layers{foreground(), background(), context_}; }
 
 namespace {
-size_t contextBytes(const SelectionContext& c) {
-    auto strokeTransport = [](const StrokeTransport& t) {
-        return t.pixels.size() * sizeof(uint32_t) + t.rows.size() * sizeof(Rgb) + cubeMapBytes(t.density);
-    };
-    return sizeof(c) + strokeTransport(c.in) + strokeTransport(c.out);
+size_t strokeTransportBytes(const StrokeTransport& t) {
+    return sizeof(t) + t.pixels.size() * sizeof(uint32_t) + t.rows.size() * sizeof(Rgb) + cubeMapBytes(t.density);
 }
+size_t contextBytes(const SelectionContext& c) { return sizeof(c) + strokeTransportBytes(c.in) + strokeTransportBytes(c.out); }
 }  // namespace
 
 size_t LayersValue::sizeBytes() const {
@@ -75,6 +79,7 @@ size_t LayersValue::sizeBytes() const {
     if (bg_ != fg_) n += bg_->sizeBytes();
     if (mask_) n += cubeMapBytes(*mask_);
     if (context_) n += contextBytes(*context_);
+    for (const auto& t : held_) n += strokeTransportBytes(*t);
     return n;
 }
 

@@ -108,11 +108,16 @@ public:
     const std::shared_ptr<const CubeMap>& selectionMask() const { return mask_; }
     /// core/edit's Layers (a copy of both maps), for the edit operations.
     Layers toLayers() const;
+    /// These layers, also keeping \p held alive (and counted) while they are: what the node
+    /// that made them memoized in the evaluator's weak store (a Select's averaged stroke
+    /// transports, which the next selection with the same strokes reuses).
+    std::shared_ptr<const LayersValue> holding(std::vector<std::shared_ptr<const StrokeTransport>> held) const;
 
 private:
     std::shared_ptr<const LinearMap> fg_, bg_;
     std::shared_ptr<const SelectionContext> context_;
     std::shared_ptr<const CubeMap> mask_;
+    std::vector<std::shared_ptr<const StrokeTransport>> held_;
 };
 
 /// Which part of the lighting an image shows (the paper's previews of Lf, Lb and L).

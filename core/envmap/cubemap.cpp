@@ -86,7 +86,7 @@ size_t CubeMap::texelIndexOf(const Vec3& dir) const {
 
 Rgb CubeMap::sampleNearest(const Vec3& dir) const { return texels_[texelIndexOf(dir)]; }
 
-Rgb CubeMap::sampleBilinear(const Vec3& dir) const {
+void CubeMap::bilinearTaps(const Vec3& dir, std::array<uint32_t, 4>& taps, std::array<float, 4>& weight) const {
     const CubeCoord c = cubeCoordOf(dir);
     const float fx = (c.a + 1.0f) * 0.5f * float(n_) - 0.5f;
     const float fy = (c.b + 1.0f) * 0.5f * float(n_) - 0.5f;
@@ -94,15 +94,22 @@ Rgb CubeMap::sampleBilinear(const Vec3& dir) const {
     const float tx = fx - float(i0), ty = fy - float(j0);
     // A neighbour outside the face is fetched from the adjacent face through the
     // direction of its (virtual) centre, so interpolation is seamless across edges.
-    auto fetch = [&](int i, int j) -> const Rgb& {
-        if (i >= 0 && i < n_ && j >= 0 && j < n_) return texels_[index(c.face, i, j)];
+    auto texel = [&](int i, int j) -> uint32_t {
+        if (i >= 0 && i < n_ && j >= 0 && j < n_) return uint32_t(index(c.face, i, j));
         const float a = (float(i) + 0.5f) * 2.0f / float(n_) - 1.0f;
         const float b = (float(j) + 0.5f) * 2.0f / float(n_) - 1.0f;
-        return texels_[texelIndexOf(directionOf(c.face, a, b))];
+        return uint32_t(texelIndexOf(directionOf(c.face, a, b)));
     };
-    const Rgb top = fetch(i0, j0) * (1 - tx) + fetch(i0 + 1, j0) * tx;
-    const Rgb bottom = fetch(i0, j0 + 1) * (1 - tx) + fetch(i0 + 1, j0 + 1) * tx;
-    return top * (1 - ty) + bottom * ty;
+    taps = {texel(i0, j0), texel(i0 + 1, j0), texel(i0, j0 + 1), texel(i0 + 1, j0 + 1)};
+    weight = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+}
+
+Rgb CubeMap::sampleBilinear(const Vec3& dir) const {
+    std::array<uint32_t, 4> taps;
+    std::array<float, 4> weight;
+    bilinearTaps(dir, taps, weight);
+    return texels_[taps[0]] * weight[0] + texels_[taps[1]] * weight[1] + texels_[taps[2]] * weight[2] +
+           texels_[taps[3]] * weight[3];
 }
 
 Rgb CubeMap::integral() const {

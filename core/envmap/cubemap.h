@@ -87,6 +87,9 @@ public:
     Rgb sampleNearest(const Vec3& dir) const;
     /// Bilinear lookup (clamped at face edges).
     Rgb sampleBilinear(const Vec3& dir) const;
+    /// The four texels sampleBilinear(\p dir) reads and their weights (summing to 1), for a
+    /// caller that reads many maps of this resolution at the same directions.
+    void bilinearTaps(const Vec3& dir, std::array<uint32_t, 4>& index, std::array<float, 4>& weight) const;
 
     /// ∫ L dω per channel.
     Rgb integral() const;

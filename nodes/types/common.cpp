@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/edit/stroke_transport.h"
 #include "core/edit/strokes.h"
 #include "core/prt/prt_cache.h"
 #include "core/transport/transport_cache.h"
@@ -20,6 +21,7 @@ namespace {
 constexpr uint64_t kTransportSlot = 1;
 constexpr uint64_t kTracerSlot = 2;
 uint64_t compressedSlot(const CompressionSettings& s) { return Hasher(3).pod(s.hash()).digest(); }
+uint64_t backgroundSlot(int envFaceRes) { return Hasher(4).pod(envFaceRes).digest(); }
 
 /// A ray tracer with the scene it references kept alive.
 struct TracerHolder {
@@ -42,6 +44,25 @@ std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene) {
     auto holder = scene.resources().acquire<TracerHolder>(
         kTracerSlot, [&] { return std::make_shared<const TracerHolder>(scene.scenePtr()); });
     return std::shared_ptr<const RayTracer>(holder, &holder->tracer);
+}
+
+std::shared_ptr<const StrokeTransport> strokeTransport(const TransportSource& transport, std::vector<uint32_t> pixels,
+                                                       int editFaceRes, EvalContext& ctx) {
+    const uint64_t key = Hasher(5)
+                             .pod(transport.key())
+                             .pod(editFaceRes)
+                             .bytes(pixels.data(), pixels.size() * sizeof(uint32_t))
+                             .digest();
+    return ctx.resources().acquire<StrokeTransport>(key, [&] {
+        return std::make_shared<const StrokeTransport>(averageTransport(transport, pixels, editFaceRes, ctx.progress()));
+    });
+}
+
+std::shared_ptr<const SharpBackground> sceneBackground(const SceneValue& scene, int envFaceRes, EvalContext& ctx) {
+    auto source = sceneTransport(scene, ctx);
+    return scene.resources().acquire<SharpBackground>(backgroundSlot(envFaceRes), [&] {
+        return std::make_shared<const SharpBackground>(*source, scene.scene().camera, envFaceRes);
+    });
 }
 
 std::shared_ptr<const CompressedTransport> sceneCompressedTransport(const SceneValue& scene,

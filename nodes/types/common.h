@@ -8,6 +8,7 @@
 #include "core/edit/layers.h"
 #include "core/prt/compressed_transport.h"
 #include "core/scene/raytracer.h"
+#include "core/transport/background.h"
 #include "core/transport/transport_source.h"
 #include "nodes/node_type.h"
 
@@ -24,6 +25,13 @@ LayerTarget layerParam(const EvalContext& ctx);
 std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx);
 /// The scene's ray tracer, built once.
 std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene);
+/// t̄ of \p pixels (core/edit/stroke_transport.h) at \p editFaceRes, memoized in the
+/// evaluator's store while a value holds it (LayersValue::holding): a selection re-run on a
+/// new map with the same strokes — any edit upstream of it — reads no transport rows.
+std::shared_ptr<const StrokeTransport> strokeTransport(const TransportSource& transport, std::vector<uint32_t> pixels,
+                                                       int editFaceRes, EvalContext& ctx);
+/// The scene's background lookups for maps of \p envFaceRes (core/transport/background.h), made once.
+std::shared_ptr<const SharpBackground> sceneBackground(const SceneValue& scene, int envFaceRes, EvalContext& ctx);
 /// The scene's wavelet-compressed transport for \p settings (core/prt's disk cache), made once.
 std::shared_ptr<const CompressedTransport> sceneCompressedTransport(const SceneValue& scene,
                                                                     const CompressionSettings& settings, EvalContext& ctx);

@@ -8,8 +8,6 @@
 // basis while this node's output holds it; a brightness or contrast change upstream then
 // only re-composes images (§4's interactive rates without another transport multiply).
 #include "core/prt/relight.h"
-#include "core/scene/scene.h"
-#include "core/transport/background.h"
 #include "core/util/hash.h"
 #include "nodes/registry.h"
 #include "nodes/types/common.h"
@@ -33,8 +31,7 @@ void declare(NodeDeclBuilder& b) {
 
 /// The renders of \p bases not yet rendered for \p key, in one pass over the transport.
 void renderMissing(const std::vector<const MapBasis*>& bases, uint64_t key, const CompressedTransport& transport,
-                   const TransportSource* sharpFrom, const Camera& camera, EvalContext& ctx,
-                   std::vector<std::shared_ptr<const ImageRgb>>& parts) {
+                   const SharpBackground* background, EvalContext& ctx, std::vector<std::shared_ptr<const ImageRgb>>& parts) {
     std::vector<size_t> missing;
     for (size_t i = 0; i < bases.size(); ++i)
         if (!(parts[i] = bases[i]->findRender(key))) missing.push_back(i);
@@ -49,7 +46,7 @@ void renderMissing(const std::vector<const MapBasis*>& bases, uint64_t key, cons
     relightInto(transport, lightPtrs, images);
     for (size_t m = 0; m < missing.size(); ++m) {
         const size_t i = missing[m];
-        if (sharpFrom) drawSharpBackground(images[m], *sharpFrom, camera, bases[i]->map());
+        if (background) background->draw(images[m], bases[i]->map());
         parts[i] = std::make_shared<const ImageRgb>(std::move(images[m]));
         bases[i]->rememberRender(key, parts[i]);
     }
@@ -79,8 +76,6 @@ void evaluate(EvalContext& ctx) {
     settings.terms = ctx.getInt("terms");
     auto transport = sceneCompressedTransport(*scene, settings, ctx);
     const bool sharp = ctx.getEnum("background") == "sharp";
-    auto exact = sharp ? sceneTransport(*scene, ctx) : nullptr;
-    ctx.checkCancelled();
 
     std::shared_ptr<const LinearMap> light;
     ImageLayer which = ImageLayer::Sum;
@@ -97,8 +92,10 @@ void evaluate(EvalContext& ctx) {
     const uint64_t key = Hasher().str("envy.Render").pod(transport->sourceKey()).pod(settings.hash()).pod(sharp).digest();
     std::vector<const MapBasis*> bases;
     for (const LinearMap::Term& t : light->terms()) bases.push_back(t.basis.get());
+    auto background = sharp ? sceneBackground(*scene, light->faceRes(), ctx) : nullptr;
+    ctx.checkCancelled();
     std::vector<std::shared_ptr<const ImageRgb>> parts(bases.size());
-    renderMissing(bases, key, *transport, exact.get(), scene->scene().camera, ctx, parts);
+    renderMissing(bases, key, *transport, background.get(), ctx, parts);
     ImageRgb image = compose(*light, parts);
     ctx.setOutput("image", std::make_shared<ImageValue>(std::move(image), which, std::move(parts)));
 }

@@ -2,6 +2,7 @@
 // foreground that makes the marked feature and the background, L = Lf + Lb exactly, reading
 // the exact transport of the stroked pixels (§4 "Selection").
 #include "core/edit/selection.h"
+#include "core/edit/strokes.h"
 #include "core/scene/scene.h"
 #include "nodes/registry.h"
 #include "nodes/types/common.h"
@@ -35,9 +36,14 @@ void evaluate(EvalContext& ctx) {
     opts.meanAlbedo = scene->scene().meanAlbedo();
     const StrokeSet strokes = strokesParam(ctx, "strokes");
     auto transport = sceneTransport(*scene, ctx);
-    Selection sel = selectFeature(env->map(), *transport, strokes, opts, ctx.progress());
+    // selectFeature() split in two so the averaged rows of unchanged strokes are reused.
+    const int w = transport->width(), h = transport->height(), res = env->map().faceRes();
+    auto in = strokeTransport(*transport, rasterizeGroup(strokes, "in", w, h), res, ctx);
+    auto out = strokeTransport(*transport, rasterizeGroup(strokes, "out", w, h), res, ctx);
+    Selection sel = selectFromTransport(env->map(), *in, *out, strokes, opts, transport->key());
     ctx.setOutput("delta", std::make_shared<EnvMapValue>(deltaView(sel.delta)));
-    ctx.setOutput("layers", LayersValue::make(std::move(sel.layers), std::make_shared<const CubeMap>(std::move(sel.mask))));
+    auto layers = LayersValue::make(std::move(sel.layers), std::make_shared<const CubeMap>(std::move(sel.mask)));
+    ctx.setOutput("layers", layers->holding({std::move(in), std::move(out)}));
 }
 
 }  // namespace

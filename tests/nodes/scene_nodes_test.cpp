@@ -7,8 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/edit/selection.h"
+#include "core/edit/strokes.h"
 #include "core/envmap/envmap_io.h"
 #include "core/scene/scene_loader.h"
+#include "core/transport/transport_cache.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph_file.h"
 
@@ -132,7 +135,7 @@ TEST_F(SceneGraph, TheTransportIsComputedOnceAndShared) {
     for (const auto& e : fs::directory_iterator(dir_ / "cache")) transports += e.path().extension() == ".envt";
     EXPECT_EQ(transports, 1u);
     auto s = valueAs<SceneValue>(ev_.evaluate(graph_->data(), "scene", "scene", 1));
-    EXPECT_EQ(s->resources().makeCount(), 2u);  // one exact transport, one compressed
+    EXPECT_EQ(s->resources().makeCount(), 3u);  // one exact transport, one compressed, one background
 }
 
 TEST_F(SceneGraph, RenderIsLinearInTheLayers) {
@@ -237,6 +240,34 @@ TEST_F(SceneGraph, TheSharpBackgroundIsDrawnFromTheMap) {
     expected /= 9.0f;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sharp.at(0, 0)[c], expected[c], 1e-5f * (1 + expected[c]));
     EXPECT_NE(sharp.at(0, 0), light.at(0, 0));
+}
+
+TEST_F(SceneGraph, ReselectingOnANewMapReusesTheStrokesTransport) {
+    auto first = layers("sel");
+    const size_t made = ev_.resources().makeCount();
+    // Brighter map, same strokes: Select runs again but averages no rows.
+    graph_->setParam("env", "exposure", 1.0);
+    auto second = layers("sel");
+    EXPECT_NE(first, second);
+    EXPECT_EQ(ev_.resources().makeCount(), made);
+    // The same result as the selection done in one piece by core/edit.
+    auto env = valueAs<EnvMapValue>(ev_.evaluate(graph_->data(), "env", "envmap", 1));
+    auto scene = valueAs<SceneValue>(ev_.evaluate(graph_->data(), "scene", "scene", 1));
+    const auto transport = TransportCache::openOrBuild(scene->scene(), (dir_ / "cache").string());
+    SelectOptions opts;
+    opts.kind = FeatureKind::Shadow;
+    opts.meanAlbedo = scene->scene().meanAlbedo();
+    const Selection direct = selectFeature(env->map(), *transport, strokesFromJson(strokes_, "strokes"), opts);
+    for (size_t k = 0; k < direct.layers.foreground.texelCount(); ++k) {
+        ASSERT_EQ(second->foreground()[k], direct.layers.foreground[k]) << k;
+        ASSERT_EQ(second->background()[k], direct.layers.background[k]) << k;
+    }
+    // New strokes are averaged afresh.
+    json moved = strokes_;
+    moved["out"][0]["radius"] = 2.5;
+    graph_->setParam("sel", "strokes", JsonBlob(moved));
+    layers("sel");
+    EXPECT_EQ(ev_.resources().makeCount(), made + 1);  // the out stroke only
 }
 
 TEST_F(SceneGraph, ContrastKeepsTheOutStroke) {
