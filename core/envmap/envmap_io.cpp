@@ -6,20 +6,12 @@
 
 #include "core/envmap/convert.h"
 #include "core/image/exr_io.h"
-#include "core/image/hdr_io.h"
+#include "core/image/image_io.h"
 #include "core/util/error.h"
 
 namespace envy {
 
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-    const size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return "";
-    std::string ext = path.substr(dot + 1);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 /// Column and row (within the face's block) of texel (i, j): Imf::CubeMap::pixelPosition
 /// with positionInFace = (i, j).
@@ -72,16 +64,10 @@ CubeMap cubeFromImage(const ImageRgb& img) {
 }
 
 EnvMapFile readEnvMap(const std::string& path, int faceRes) {
-    const std::string ext = lowerExtension(path);
+    // By content, not by name: a map saved as .exr by a tool that wrote Radiance, or
+    // renamed, still reads (core/image/image_io.h).
     EnvmapLayout layout = EnvmapLayout::None;
-    ImageRgb img;
-    if (ext == "exr") {
-        img = readExr(path, &layout);
-    } else if (ext == "hdr" || ext == "pic" || ext == "rgbe") {
-        img = readHdr(path);
-    } else {
-        throw Error(path, "unsupported environment map format '." + ext + "' (use .exr or .hdr)");
-    }
+    const ImageRgb img = readImage(path, &layout);
     EnvMapFile out;
     out.width = img.width;
     out.height = img.height;

@@ -1,5 +1,6 @@
 #include "core/image/image_io.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +26,12 @@ ImageRgb readImage(const std::string& path, EnvmapLayout* layout) {
         if (layout) *layout = EnvmapLayout::None;
         return readHdr(path);
     }
+    // Neither signature. A name that says which format was meant gets that reader's own,
+    // more precise, diagnosis (e.g. "not an OpenEXR file (wrong magic number)").
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".exr") return readExr(path, layout);
+    if (ext == ".hdr" || ext == ".pic" || ext == ".rgbe") return readHdr(path);
     throw Error(path, "not an OpenEXR or Radiance HDR image");
 }
 

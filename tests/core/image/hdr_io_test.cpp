@@ -387,9 +387,13 @@ TEST(HdrIo, ReadImageDispatchesOnMagicBytes) {
     EnvmapLayout layout = EnvmapLayout::Cube;
     expectDecodes(readImage(dir.file("a.exr"), &layout), img);
     EXPECT_EQ(layout, EnvmapLayout::None);
+    save(dir.file("x.img"), "hello");
+    EXPECT_EQ(errorOf([&] { readImage(dir.file("x.img")); }),
+              dir.file("x.img") + ": not an OpenEXR or Radiance HDR image");
+    // Neither signature, but named .hdr: the Radiance reader's own diagnosis.
     save(dir.file("x.hdr"), "hello");
     EXPECT_EQ(errorOf([&] { readImage(dir.file("x.hdr")); }),
-              dir.file("x.hdr") + ": not an OpenEXR or Radiance HDR image");
+              dir.file("x.hdr") + ": not a Radiance HDR file (it does not start with \"#?RADIANCE\")");
 }
 
 }  // namespace
