@@ -62,13 +62,20 @@ public:
             if (spec.type == ParamType::Path) {
                 const std::string resolved = resolvePath(g_.baseDir, expandFramePattern(std::get<std::string>(v), frame_));
                 v = resolved;
-                if (spec.pathRole == PathRole::Input && !resolved.empty()) hashFileStamp(h, resolved);
+                if (spec.pathRole == PathRole::Input && !resolved.empty()) {
+                    hashFileStamp(h, resolved);
+                    if (spec.referencedFiles)
+                        for (const std::string& f : spec.referencedFiles(resolved)) hashFileStamp(h.str(f), f);
+                }
             }
             h.str(spec.name);
             hashParamValue(h, v);
             p.params.push_back(std::move(v));
         }
-        if (t.timeDependent) h.str("frame").pod(frame_);
+        if (t.timeDependent) {
+            const int64_t frameKey = t.frameKey ? t.frameKey(p.params, frame_) : int64_t(frame_);
+            h.str("frame").pod(frameKey);
+        }
         for (const PortSpec& in : t.inputs) {
             h.str(in.name);
             if (const Endpoint* src = g_.sourceOf({id, in.name})) {

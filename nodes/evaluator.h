@@ -3,8 +3,9 @@
 ///
 /// evaluate(graph, node, output, frame) computes only what that output depends on. Each node
 /// result is memoized under a key that hashes the node's type id, every parameter's value at
-/// the frame (Path parameters as resolved file names, with the file's size and modification
-/// time for files read), the frame itself for time-dependent types, and the keys of the
+/// the frame (Path parameters as resolved file names, with the size and modification time of
+/// files read and of the files they reference, ParamSpec::referencedFiles), for time-dependent
+/// types the frame as far as it matters (NodeType::frameKey), and the keys of the
 /// outputs feeding its inputs (OCIO's Processor::getCacheID, Natron's ImageKey). Keys are
 /// computed from the graph alone, before anything runs, so a parameter change re-runs exactly
 /// the nodes downstream of it, and changing a value back finds the old result.

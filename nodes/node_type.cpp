@@ -31,6 +31,11 @@ NodeDeclBuilder& NodeDeclBuilder::timeDependent() {
     t_.timeDependent = true;
     return *this;
 }
+NodeDeclBuilder& NodeDeclBuilder::timeDependent(FrameKeyFn key) {
+    t_.timeDependent = true;
+    t_.frameKey = std::move(key);
+    return *this;
+}
 NodeDeclBuilder& NodeDeclBuilder::notCached() {
     t_.cacheable = false;
     return *this;

@@ -41,6 +41,12 @@ struct PortSpec {
 };
 
 using EvaluateFn = std::function<void(EvalContext&)>;
+/// For a time-dependent type: a number that is equal for frames whose results are equal
+/// (e.g. 0 for every frame of a static scene file, the last key's frame for frames after
+/// it). \p params are the node's parameters sampled at \p frame, paths resolved. Called
+/// for every evaluation before anything runs, so it must be cheap once warm; thread-safe;
+/// must not throw for bad input: return the frame itself, and let the evaluation report it.
+using FrameKeyFn = std::function<int64_t(const std::vector<ParamValue>& params, int frame)>;
 
 /// A registered node type.
 struct NodeType {
@@ -54,6 +60,8 @@ struct NodeType {
     /// The result depends on the frame even where no parameter is animated (a scene's
     /// animated camera), so the frame enters the cache key.
     bool timeDependent = false;
+    /// With timeDependent: what of the frame enters the key (the frame itself if empty).
+    FrameKeyFn frameKey;
     /// False for nodes with effects outside the graph (writing files): they run every time
     /// they are asked, and their results are never cached.
     bool cacheable = true;
@@ -77,6 +85,8 @@ public:
     NodeDeclBuilder& category(std::string c);
     NodeDeclBuilder& doc(std::string d);
     NodeDeclBuilder& timeDependent();
+    /// Time-dependent, with frames of equal \p key sharing one result (see FrameKeyFn).
+    NodeDeclBuilder& timeDependent(FrameKeyFn key);
     NodeDeclBuilder& notCached();
 
     PortSpec& input(std::string name, PortType type);

@@ -102,6 +102,10 @@ struct ParamSpec {
     std::string doc;
     /// Strokes: extra validation of the document; returns "" if fine, else why not.
     std::function<std::string(const nlohmann::json&)> checkJson;
+    /// Path of role Input: the other files that reading this one reads (those a sidecar names),
+    /// given its resolved name; their size and modification time enter the cache key with the
+    /// file's own. Must not throw; it runs each time a key is computed.
+    std::function<std::vector<std::string>(const std::string& resolvedPath)> referencedFiles;
 
     ParamSpec& describe(std::string text) {
         doc = std::move(text);

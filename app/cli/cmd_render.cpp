@@ -1,6 +1,11 @@
-// envylight precompute SCENE [--cache DIR]
-// envylight render SCENE --env MAP [--out DIR] [--cache DIR] [--env-rotate-deg X Y Z] [display options]
+// envylight precompute SCENE [--frame F | --frames A-B] [--cache DIR]
+// envylight render SCENE --env MAP [--frame F | --frames A-B] [--out DIR] [--cache DIR]
+//                        [--env-rotate-deg X Y Z] [display options]
 // (envylight render GRAPH.envy … is in cmd_graph.cpp)
+//
+// A scene file is read once (a SceneDescription) and evaluated at each frame asked; frames
+// whose scenes are the same (a static scene, held keys) share one transport cache file, and
+// consecutive ones one open cache.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +22,7 @@
 #include "core/transport/transport_cache.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
+#include "nodes/paths.h"
 
 namespace envy::cli {
 
@@ -49,20 +55,107 @@ std::string sceneStem(const std::string& path) {
     return name;
 }
 
+/// Frames first..last of a scene command, and whether a range was asked for (--frames).
+struct Frames {
+    int first = kDefaultSceneFrame;
+    int last = kDefaultSceneFrame;
+    bool range = false;
+    bool asked = false;  ///< --frame or --frames given
+};
+
+/// "F" → F: an integer, possibly negative.
+int frameNumber(const std::string& option, const std::string& text, const std::string& whole) {
+    size_t used = 0;
+    int v = 0;
+    try {
+        v = std::stoi(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (text.empty() || used != text.size())
+        throw Error(option, std::string("expected ") + (option == "--frame" ? "a frame number" : "A-B or A (frame numbers)") +
+                                ", got '" + whole + "'");
+    return v;
+}
+
+/// --frame F or --frames A-B ("A-B", "A", "-2--1": the separator is the first '-' that is not
+/// a leading sign); frame 1 when neither is given.
+Frames framesOf(const Args& args) {
+    Frames f;
+    if (args.has("--frame") && args.has("--frames"))
+        throw Error("--frames", "give --frame F (one frame) or --frames A-B (a range), not both");
+    if (args.has("--frame")) {
+        f.first = f.last = frameNumber("--frame", args.get("--frame"), args.get("--frame"));
+        f.asked = true;
+    } else if (args.has("--frames")) {
+        const std::string s = args.get("--frames");
+        const size_t dash = s.find('-', 1);
+        f.first = frameNumber("--frames", dash == std::string::npos ? s : s.substr(0, dash), s);
+        f.last = dash == std::string::npos ? f.first : frameNumber("--frames", s.substr(dash + 1), s);
+        if (f.last < f.first) throw Error("--frames", "the range " + s + " ends before it starts");
+        f.range = f.asked = true;
+    }
+    return f;
+}
+
+/// "frame 3: " where frames matter (an animated scene, or frames asked for), else "".
+std::string framePrefix(const Frames& frames, const SceneDescription& d, int frame) {
+    return frames.asked || d.animated() ? "frame " + std::to_string(frame) + ": " : std::string();
+}
+
+/// Says how to reach the other frames when an animated scene was used at frame 1 unasked.
+void noteAnimation(const Frames& frames, const SceneDescription& d, const char* verb) {
+    if (frames.asked || !d.animated()) return;
+    const KeyRange r = *d.keyRange();
+    std::printf("note: the scene is animated (keys on frames %d-%d); this %s frame %d (--frame F, --frames A-B)\n",
+                r.first, r.last, verb, frames.first);
+}
+
+/// The transports of a run over frames: the last one opened is kept, so consecutive frames
+/// with the same scene (a static scene, held keys) use it without opening the file again.
+class TransportsOverFrames {
+public:
+    explicit TransportsOverFrames(std::string cacheDir) : cacheDir_(std::move(cacheDir)) {}
+    std::shared_ptr<TransportCache> at(const Scene& scene, const std::string& prefix) {
+        const uint64_t key = TransportCache::keyFor(scene);
+        if (last_ && key == lastKey_) {
+            std::printf("%ssame transport as frame %d (%s)\n", prefix.c_str(), lastFrame_, last_->path().c_str());
+        } else {
+            std::fputs(prefix.c_str(), stdout);
+            last_ = transportFor(scene, cacheDir_);
+            lastKey_ = key;
+            lastFrame_ = scene.frame;
+        }
+        return last_;
+    }
+
+private:
+    std::string cacheDir_;
+    std::shared_ptr<TransportCache> last_;
+    uint64_t lastKey_ = 0;
+    int lastFrame_ = 0;
+};
+
 }  // namespace
 
 int runPrecompute(const std::vector<std::string>& argv) {
-    Args args("precompute", argv, {{"--cache", 1}}, {});
+    Args args("precompute", argv, {{"--cache", 1}, {"--frame", 1}, {"--frames", 1}}, {});
     if (args.helpRequested()) {
-        std::puts("usage: envylight precompute SCENE [--cache DIR]\n"
+        std::puts("usage: envylight precompute SCENE [--frame F | --frames A-B] [--cache DIR]\n"
                   "Traces the scene's light transport (Embree) and stores it in the cache folder\n"
                   "(default: $ENVY_CACHE_DIR, else $XDG_CACHE_HOME/envylight, else ~/.cache/envylight).\n"
-                  "A valid cache is reused; a stale or corrupt one is rebuilt with a warning.");
+                  "A valid cache is reused; a stale or corrupt one is rebuilt with a warning.\n"
+                  "  --frame F     the frame of an animated scene (default 1)\n"
+                  "  --frames A-B  every frame from A to B; frames that look the same share one cache");
         return 0;
     }
     args.requirePositional({"SCENE"});
-    const Scene scene = loadScene(args.positional()[0]);
-    transportFor(scene, args.get("--cache"));
+    const Frames frames = framesOf(args);
+    const auto description = loadSceneDescription(args.positional()[0]);
+    TransportsOverFrames transports(args.get("--cache"));
+    for (int f = frames.first; f <= frames.last; ++f)
+        transports.at(description->at(f), framePrefix(frames, *description, f));
+    noteAnimation(frames, *description, "precomputed");
     return 0;
 }
 
@@ -76,23 +169,27 @@ int runRender(const std::vector<std::string>& argv) {
     for (const std::string& a : argv)
         if (isGraphPath(a)) return runGraphRender(argv);
     Args args("render", argv, withDisplayOptions({{"--env", 1}, {"--out", 1}, {"--cache", 1}, {"--env-rotate-deg", 3},
-                                                  {"--name", 1}, {"--background", 1}}),
+                                                  {"--name", 1}, {"--background", 1}, {"--frame", 1}, {"--frames", 1}}),
               {});
     if (args.helpRequested()) {
-        std::printf("usage: envylight render SCENE --env MAP [--out DIR] [--cache DIR] [--name NAME]\n"
-                    "                        [--env-rotate-deg X Y Z] [--background sharp|light]\n"
+        std::printf("usage: envylight render SCENE --env MAP [--frame F | --frames A-B] [--out DIR] [--cache DIR]\n"
+                    "                        [--name NAME] [--env-rotate-deg X Y Z] [--background sharp|light]\n"
                     "                        [display options]\n"
                     "Renders the scene lit by MAP exactly (B = T·L over the stored transport) and writes\n"
                     "DIR/NAME.exr (linear radiance) and DIR/NAME.png (through OpenColorIO).\n"
                     "Defaults: --out out/render, --name the scene file's stem. --background sharp\n"
                     "(default) shows the map behind the scene at its own resolution; light shows it\n"
-                    "as the transport sees it (at the light resolution).\n%s",
+                    "as the transport sees it (at the light resolution).\n"
+                    "  --frame F     the frame of an animated scene (default 1)\n"
+                    "  --frames A-B  every frame from A to B, written DIR/NAME.0001.exr, … ('#'s in NAME\n"
+                    "                place the number)\n%s",
                     displayOptionHelp());
         return 0;
     }
     args.requirePositional({"SCENE"});
     if (!args.has("--env")) throw Error("render", "--env MAP is required (an EXR or .hdr environment map)");
     const std::string scenePath = args.positional()[0];
+    const Frames frames = framesOf(args);
     const std::string background = args.get("--background", "sharp");
     if (background != "sharp" && background != "light")
         throw Error("render", "--background must be 'sharp' or 'light', got '" + background + "'");
@@ -103,8 +200,8 @@ int runRender(const std::vector<std::string>& argv) {
         std::filesystem::create_directories(outDir, ec);
         if (ec) throw Error(outDir, "cannot create the output directory (" + ec.message() + ")");
     }
-    const Scene scene = loadScene(scenePath);
-    const int n = scene.transport.lightFaceRes;
+    const auto description = loadSceneDescription(scenePath);
+    const int n = description->transport().lightFaceRes;
     // The file's own resolution: the light is box-filtered from it, the background drawn from it.
     CubeMap env = loadEnvMap(args.get("--env"));
     if (env.faceRes() < n) env = resample(env, n);
@@ -112,19 +209,34 @@ int runRender(const std::vector<std::string>& argv) {
         const std::vector<float> r = args.getFloats("--env-rotate-deg");
         env = rotate(env, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));
     }
-    auto transport = transportFor(scene, args.get("--cache"));
 
-    const auto start = Clock::now();
-    ImageRgb image = renderExact(*transport, env, terminalProgress("render"));
-    if (background == "sharp") drawSharpBackground(image, *transport, scene.camera, env);
-    const double renderSeconds = secondsSince(start);
+    // A range writes NAME.0001.exr, … (as graph writers' '####'); a name with its own '#'s
+    // places the number there.
+    std::string name = args.get("--name", sceneStem(scenePath));
+    if (frames.range && !nodes::hasFramePattern(name)) name += ".####";
+    TransportsOverFrames transports(args.get("--cache"));
+    const auto total = Clock::now();
+    for (int f = frames.first; f <= frames.last; ++f) {
+        const Scene scene = description->at(f);
+        const std::string prefix = framePrefix(frames, *description, f);
+        auto transport = transports.at(scene, prefix);
 
-    const std::string name = args.get("--name", sceneStem(scenePath));
-    const std::string exr = outDir + "/" + name + ".exr", png = outDir + "/" + name + ".png";
-    writeExr(exr, image, EnvmapLayout::None, ExrPixelType::Float);
-    writePng(png, image, display);
-    std::printf("rendered %d×%d exactly (T·L) in %.3f s\nwrote %s\nwrote %s (%s / %s)\n", image.width, image.height,
-                renderSeconds, exr.c_str(), png.c_str(), display.display().c_str(), display.view().c_str());
+        const auto start = Clock::now();
+        ImageRgb image = renderExact(*transport, env, terminalProgress("render"));
+        if (background == "sharp") drawSharpBackground(image, *transport, scene.camera, env);
+        const double renderSeconds = secondsSince(start);
+
+        const std::string stem = outDir + "/" + nodes::expandFramePattern(name, f);
+        const std::string exr = stem + ".exr", png = stem + ".png";
+        writeExr(exr, image, EnvmapLayout::None, ExrPixelType::Float);
+        writePng(png, image, display);
+        std::printf("%srendered %d×%d exactly (T·L) in %.3f s\n%swrote %s\n%swrote %s (%s / %s)\n", prefix.c_str(),
+                    image.width, image.height, renderSeconds, prefix.c_str(), exr.c_str(), prefix.c_str(), png.c_str(),
+                    display.display().c_str(), display.view().c_str());
+    }
+    if (frames.range)
+        std::printf("rendered %d frames in %.2f s\n", frames.last - frames.first + 1, secondsSince(total));
+    noteAnimation(frames, *description, "rendered");
     return 0;
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 /// \file A scene: triangle meshes with modified-Phong materials and a pinhole camera.
 ///
-/// Loaded from an `envylight-scene` JSON file (docs/scene-format.md) by loadScene().
-/// Everything is flattened to world-space triangles at load time, so the ray tracer
-/// and the transport precompute see one simple structure.
+/// Loaded from an `envylight-scene` JSON file (docs/scene-format.md) by loadScene(), at one
+/// frame of its animation (core/scene/scene_description.h). Everything is flattened to
+/// world-space triangles at that frame, so the ray tracer and the transport precompute see
+/// one simple structure.
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,8 +68,16 @@ struct SceneObject {
     uint32_t materialId = 0;
 };
 
+class SceneDescription;
+
+/// A scene at one frame.
 struct Scene {
     std::string path;          ///< the file it was loaded from ("" if built in code)
+    int frame = 1;             ///< the frame it was evaluated at (1 if built in code)
+    /// The parsed file (animation curves, object-space meshes) this scene was evaluated from,
+    /// so that other frames are made without reading any file again; null if built in code.
+    /// Not part of contentHash(): two frames that look the same share one transport.
+    std::shared_ptr<const SceneDescription> description;
     Camera camera;
     TransportSettings transport;
     std::vector<Material> materials;
@@ -80,7 +90,9 @@ struct Scene {
     std::vector<uint32_t> triangleMaterial;  ///< material index per triangle
 
     /// 64-bit hash of everything that changes transport: geometry, materials, camera,
-    /// transport settings (not the file path), for cache keys.
+    /// transport settings (not the file path, nor the frame), for cache keys. Equal for two
+    /// frames of an animation where nothing differs, different where the geometry or the
+    /// camera moved.
     uint64_t contentHash() const;
     /// Mean albedo ρ̄ over objects, weighted by triangle area.
     float meanAlbedo() const;

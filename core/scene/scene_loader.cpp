@@ -1,16 +1,19 @@
-// loadScene(): the `envylight-scene` JSON format (docs/scene-format.md), in stages —
-// read, parse, check format and version, then build with every key checked.
+// loadSceneDescription() and loadScene(): the `envylight-scene` JSON format
+// (docs/scene-format.md), in stages — read, parse, check format and version, upgrade old
+// versions one JSON → JSON step at a time, then build with every key checked.
 #include "core/scene/scene_loader.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "core/scene/json_check.h"
+#include "core/scene/keyframes_json.h"
 #include "core/scene/primitives.h"
 #include "core/util/error.h"
 
@@ -21,10 +24,7 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "envylight-scene";
-/// The newest version this program reads. Version 1 is the first; a future version 2
-/// adds an upgrade step (v1 JSON → v2 JSON) run before building, so old files keep
-/// loading, and files newer than this are refused.
-constexpr long long kVersion = 1;
+constexpr long long kVersion = kSceneFormatVersion;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string readText(const std::string& path) {
@@ -54,7 +54,8 @@ json parse(const std::string& path, const std::string& text) {
     }
 }
 
-void checkFormatAndVersion(const JsonField& root) {
+/// The file's version, once it is known to be a scene file this program reads.
+int checkFormatAndVersion(const JsonField& root) {
     if (!root.value().is_object()) root.fail("expected an object, found " + describeJson(root.value()));
     if (!root.has("format")) root.fail("missing key 'format': not an envylight scene file");
     const JsonField format = root["format"];
@@ -69,23 +70,94 @@ void checkFormatAndVersion(const JsonField& root) {
                      ", newer than this program, which reads up to version " + std::to_string(kVersion) +
                      "; update envyLight to load it");
     if (v < 1) version.fail("version must be at least 1, found " + std::to_string(v));
+    return int(v);
 }
 
-Camera buildCamera(const JsonField& c) {
-    c.requireObject({"eye", "target", "up", "fov_y_deg", "width", "height"});
+// ---------------------------------------------------------------------------------------
+// Upgrades: one JSON → JSON step per version, so that building only knows the newest.
+
+/// Version 1 → 2. Version 2 adds keyframes and nothing else, so a version-1 document is a
+/// version-2 one once it says so; keys only version 2 has are refused in a version-1 file
+/// rather than silently accepted, since that file was checked against version 1.
+json upgradeV1ToV2(json doc, const std::string& path) {
+    const JsonField root(doc, path);
+    auto refuseKeyframes = [](const JsonField& owner) {
+        if (!owner.value().is_object()) return;  // building reports it
+        for (const char* k : {"keyframes", "interp"})
+            if (owner.has(k)) owner[k].fail("keyframes need version 2 of the format: set \"version\": 2");
+    };
+    if (root.has("camera")) refuseKeyframes(root["camera"]);
+    if (root.has("objects") && root["objects"].value().is_array())
+        for (size_t i = 0; i < root["objects"].value().size(); ++i) {
+            const JsonField o = root["objects"].at(i);
+            if (o.value().is_object() && o.has("transform")) refuseKeyframes(o["transform"]);
+        }
+    doc["version"] = 2;
+    return doc;
+}
+
+using UpgradeStep = json (*)(json, const std::string&);
+/// kUpgrades[v − 1] takes a version-v document to version v + 1.
+constexpr UpgradeStep kUpgrades[] = {upgradeV1ToV2};
+static_assert(std::size(kUpgrades) == kVersion - 1, "one upgrade step per older version");
+
+json upgrade(json doc, int version, const std::string& path) {
+    for (int v = version; v < kVersion; ++v) doc = kUpgrades[v - 1](std::move(doc), path);
+    return doc;
+}
+
+// ---------------------------------------------------------------------------------------
+// Building (the newest version)
+
+/// "FILE: /pointer" of \p f, where problems found at a frame are reported.
+std::string whereOf(const JsonField& f) { return f.file() + ": " + f.pointer(); }
+
+constexpr KeyedProperty kCameraKeyed[] = {
+    {"eye", KeyedProperty::Kind::Vec3},
+    {"target", KeyedProperty::Kind::Vec3},
+    {"up", KeyedProperty::Kind::Vec3},
+    {"fov_y_deg", KeyedProperty::Kind::Number, 0.1, 179.0},
+};
+constexpr std::string_view kCameraFixed[] = {"width", "height"};
+
+CameraDescription buildCamera(const JsonField& c) {
+    c.requireObject({"eye", "target", "up", "fov_y_deg", "width", "height", "keyframes", "interp"});
+    std::vector<VecCurve> curves =
+        parseKeyframes(c, kCameraKeyed, kCameraFixed, "the image size is fixed (a transport has one size)");
+    CameraDescription d;
+    const Camera defaults;
+    // A property is a constant or a curve, never both (parseKeyframes checked it).
+    if (curves[0].empty()) d.eye.constant = glm::dvec3(c.requiredVec3("eye"));
+    if (curves[1].empty()) d.target.constant = glm::dvec3(c.requiredVec3("target"));
+    if (curves[2].empty()) d.up.constant = glm::dvec3(c.vec3("up", defaults.up));
+    if (curves[3].empty()) d.fovYDeg.constant.x = float(c.number("fov_y_deg", defaults.fovYDeg, 0.1, 179.0));
+    d.eye.curve = std::move(curves[0]);
+    d.target.curve = std::move(curves[1]);
+    d.up.curve = std::move(curves[2]);
+    d.fovYDeg.curve = std::move(curves[3]);
+    d.width = int(c.integer("width", defaults.width, 1, 16384));
+    d.height = int(c.integer("height", defaults.height, 1, 16384));
+    if (c.has("keyframes")) {
+        // Checked at every frame by SceneDescription.
+        d.where = whereOf(c["keyframes"]);
+        return d;
+    }
+    d.where = whereOf(c);
     Camera cam;
-    cam.eye = c.requiredVec3("eye");
-    cam.target = c.requiredVec3("target");
-    cam.up = c.vec3("up", Vec3(0, 1, 0));
-    cam.fovYDeg = float(c.number("fov_y_deg", cam.fovYDeg, 0.1, 179.0));
-    cam.width = int(c.integer("width", cam.width, 1, 16384));
-    cam.height = int(c.integer("height", cam.height, 1, 16384));
-    const Vec3 forward = cam.target - cam.eye;
-    if (glm::length(forward) < 1e-6f) c["target"].fail("the camera target coincides with its eye");
-    if (glm::length(cam.up) < 1e-6f) c["up"].fail("the up vector is zero");
-    if (glm::length(glm::cross(glm::normalize(forward), glm::normalize(cam.up))) < 1e-4f)
-        (c.has("up") ? c["up"] : c).fail("the up vector is parallel to the viewing direction");
-    return cam;
+    cam.eye = Vec3(d.eye.constant);
+    cam.target = Vec3(d.target.constant);
+    cam.up = Vec3(d.up.constant);
+    switch (cameraFault(cam)) {
+        case CameraFault::None:
+            break;
+        case CameraFault::TargetAtEye:
+            c["target"].fail(describeCameraFault(CameraFault::TargetAtEye));
+        case CameraFault::ZeroUp:
+            c["up"].fail(describeCameraFault(CameraFault::ZeroUp));
+        case CameraFault::UpAlongView:
+            (c.has("up") ? c["up"] : c).fail(describeCameraFault(CameraFault::UpAlongView));
+    }
+    return d;
 }
 
 TransportSettings buildTransport(const JsonField& t) {
@@ -126,16 +198,23 @@ Material buildMaterial(const JsonField& m) {
     return mat;
 }
 
-glm::mat4 buildTransform(const JsonField& t) {
-    t.requireObject({"scale", "rotate_deg", "translate"});
-    Vec3 scale(1.0f);
-    if (t.has("scale")) {
-        const JsonField s = t["scale"];
-        scale = s.asScalarOrVec3();
-        for (int i = 0; i < 3; ++i)
-            if (scale[i] == 0.0f) s.fail("scale must not be zero (the object would be flat)");
-    }
-    return composeTransform(scale, t.vec3("rotate_deg", Vec3(0)), t.vec3("translate", Vec3(0)));
+constexpr KeyedProperty kTransformKeyed[] = {
+    {"scale", KeyedProperty::Kind::ScalarOrVec3},
+    {"rotate_deg", KeyedProperty::Kind::Vec3},
+    {"translate", KeyedProperty::Kind::Vec3},
+};
+
+void buildTransform(const JsonField& t, ObjectDescription& o) {
+    t.requireObject({"scale", "rotate_deg", "translate", "keyframes", "interp"});
+    std::vector<VecCurve> curves = parseKeyframes(t, kTransformKeyed);
+    o.hasTransform = true;
+    if (curves[0].empty() && t.has("scale")) o.scale.constant = keyedValue(t["scale"], kTransformKeyed[0]);
+    if (curves[1].empty()) o.rotateDeg.constant = glm::dvec3(t.vec3("rotate_deg", Vec3(0)));
+    if (curves[2].empty()) o.translate.constant = glm::dvec3(t.vec3("translate", Vec3(0)));
+    o.scale.curve = std::move(curves[0]);
+    o.rotateDeg.curve = std::move(curves[1]);
+    o.translate.curve = std::move(curves[2]);
+    o.where = whereOf(t.has("keyframes") ? t["keyframes"] : t);
 }
 
 /// Keys each kind of object takes; a key valid for another kind is reported as such.
@@ -152,8 +231,8 @@ void checkObjectKeys(const JsonField& o, std::span<const std::string_view> allow
     o.requireObject(allowed);
 }
 
-void buildObject(Scene& scene, const JsonField& o, size_t index, const std::filesystem::path& baseDir,
-                 std::map<std::string, std::string>& names) {
+ObjectDescription buildObject(const JsonField& o, size_t index, const std::filesystem::path& baseDir,
+                              std::map<std::string, std::string>& names, std::vector<FileStamp>& inputs) {
     if (!o.value().is_object()) o.fail("expected an object, found " + describeJson(o.value()));
     const bool isMesh = o.has("mesh"), isPrim = o.has("primitive");
     if (isMesh == isPrim)
@@ -176,30 +255,34 @@ void buildObject(Scene& scene, const JsonField& o, size_t index, const std::file
                           : std::span<const std::string_view>(kSphereKeys);
     checkObjectKeys(o, keys, kind.c_str());
 
-    std::string name = "object" + std::to_string(index);
+    ObjectDescription d;
+    d.name = "object" + std::to_string(index);
     if (o.has("name")) {
-        name = o["name"].asString();
-        if (name.empty()) o["name"].fail("the name is empty");
+        d.name = o["name"].asString();
+        if (d.name.empty()) o["name"].fail("the name is empty");
     }
-    if (auto [it, fresh] = names.emplace(name, o.pointer()); !fresh)
+    if (auto [it, fresh] = names.emplace(d.name, o.pointer()); !fresh)
         (o.has("name") ? o["name"] : o)
-            .fail("duplicate object name '" + name + "' (also " + it->second + ")");
+            .fail("duplicate object name '" + d.name + "' (also " + it->second + ")");
 
-    glm::mat4 toWorld = o.has("transform") ? buildTransform(o["transform"]) : glm::mat4(1.0f);
-    const Material material = o.has("material") ? buildMaterial(o["material"]) : Material{};
+    d.where = whereOf(o);
+    if (o.has("transform")) buildTransform(o["transform"], d);
+    d.material = o.has("material") ? buildMaterial(o["material"]) : Material{};
 
     if (kind == "plane") {
-        addShape(scene, name, makePlane(float(o.number("size", 1.0, 1e-6, kInf))), toWorld, material);
+        d.mesh = std::make_shared<const ShapeMesh>(makePlane(float(o.number("size", 1.0, 1e-6, kInf))));
     } else if (kind == "sphere") {
         const float radius = float(o.number("radius", 1.0, 1e-6, kInf));
         const int segments = int(o.integer("segments", 64, 3, 4096));
-        addShape(scene, name, makeSphere(radius, segments), toWorld, material);
+        d.mesh = std::make_shared<const ShapeMesh>(makeSphere(radius, segments));
     } else {
         const JsonField meshField = o["mesh"];
-        const std::filesystem::path file = baseDir / meshField.asString();
+        const std::string file = (baseDir / meshField.asString()).lexically_normal().string();
+        // Stamped before reading, so a change made while it is read is seen as a change.
+        inputs.push_back(FileStamp::of(file));
         MeshData mesh;
         try {
-            mesh = readMesh(file.lexically_normal().string());
+            mesh = readMesh(file);
         } catch (const Error& e) {
             meshField.fail(e.what());
         }
@@ -207,39 +290,52 @@ void buildObject(Scene& scene, const JsonField& o, size_t index, const std::file
             // "fit" normalises the mesh's size before its transform, so scenes need not
             // know each mesh's native units (armadillo spans ±63, bunny00 ±0.5).
             const float fit = float(o.number("fit", 1.0, 1e-6, kInf));
-            toWorld = toWorld * fitTransform(mesh.positions, fit);
+            d.fit = fitTransform(mesh.positions, fit);
         }
-        addMesh(scene, name, mesh.positions, mesh.triangles, {}, toWorld, material);
+        // No normals: addMesh() computes smooth ones in world space at each frame.
+        auto shape = std::make_shared<ShapeMesh>();
+        shape->positions = std::move(mesh.positions);
+        shape->triangles = std::move(mesh.triangles);
+        d.mesh = std::move(shape);
     }
+    return d;
 }
 
-Scene build(const JsonField& root, const std::string& path) {
+std::shared_ptr<const SceneDescription> build(const JsonField& root, const std::string& path, int fileVersion,
+                                              std::vector<FileStamp> inputs) {
     root.requireObject({"format", "version", "description", "camera", "objects", "transport"});
-    Scene scene;
-    scene.path = path;
     if (root.has("description")) root["description"].asString();
 
     if (!root.has("camera")) root.fail("missing required key 'camera'");
-    scene.camera = buildCamera(root["camera"]);
-    if (root.has("transport")) scene.transport = buildTransport(root["transport"]);
+    CameraDescription camera = buildCamera(root["camera"]);
+    TransportSettings transport;
+    if (root.has("transport")) transport = buildTransport(root["transport"]);
 
     if (!root.has("objects")) root.fail("missing required key 'objects'");
     const JsonField objects = root["objects"];
     objects.requireArray(1);
     const std::filesystem::path baseDir = std::filesystem::path(path).parent_path();
     std::map<std::string, std::string> names;
-    for (size_t i = 0; i < objects.value().size(); ++i) buildObject(scene, objects.at(i), i, baseDir, names);
-    return scene;
+    std::vector<ObjectDescription> built;
+    for (size_t i = 0; i < objects.value().size(); ++i)
+        built.push_back(buildObject(objects.at(i), i, baseDir, names, inputs));
+    return std::make_shared<const SceneDescription>(path, fileVersion, std::move(camera), transport,
+                                                    std::move(built), std::move(inputs));
 }
 
 }  // namespace
 
-Scene loadScene(const std::string& path) {
+std::shared_ptr<const SceneDescription> loadSceneDescription(const std::string& path) {
+    std::vector<FileStamp> inputs{FileStamp::of(path)};
     const std::string text = readText(path);
-    const json doc = parse(path, text);
-    const JsonField root(doc, path);
-    checkFormatAndVersion(root);
-    return build(root, path);
+    json doc = parse(path, text);
+    const int version = checkFormatAndVersion(JsonField(doc, path));
+    doc = upgrade(std::move(doc), version, path);
+    return build(JsonField(doc, path), path, version, std::move(inputs));
 }
+
+Scene loadScene(const std::string& path, int frame) { return loadSceneDescription(path)->at(frame); }
+
+Scene loadScene(const std::string& path) { return loadScene(path, kDefaultSceneFrame); }
 
 }  // namespace envy

@@ -1,6 +1,24 @@
-// envy.Scene: a scene file (docs/scene-format.md) and, shared by every node downstream, its
-// transport — precomputed once per scene content and kept on disk (core/transport), opened
-// by the first node that needs it.
+// envy.Scene: a scene file (docs/scene-format.md) at the frame asked and, shared by every node
+// downstream, its transport — precomputed once per scene content and kept on disk
+// (core/transport), opened by the first node that needs it.
+//
+// Cost. The type is time-dependent, and its frame key (nodes/node_type.h, FrameKeyFn) is
+// what of the frame the file really depends on: 0 for a static file, the frame clamped to
+// the key range for an animated one. So every frame of a static scene shares one Scene
+// value, and the nodes downstream (Select, Render) run once for all of them unless their
+// own parameters are animated; an animated file gives each frame of its key range its own
+// scene. What is expensive is shared, not re-done:
+//  - the file is parsed and its meshes read once (a SceneDescription, held by every scene made
+//    from it, found again by path and file stamp), and each frame only evaluates the curves and
+//    flattens the objects (milliseconds);
+//  - the transport store is keyed by Scene::contentHash(), so frames that look the same share
+//    one store: one transport, one ray tracer, one compressed transport.
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <tuple>
+
 #include "core/scene/scene_loader.h"
 #include "nodes/registry.h"
 #include "nodes/resources.h"
@@ -10,20 +28,95 @@ namespace envy::nodes {
 
 namespace {
 
+int64_t frameKey(const std::vector<ParamValue>& params, int frame);
+std::vector<std::string> meshesOf(const std::string& file);
+
 void declare(NodeDeclBuilder& b) {
-    b.category("Input").doc("Loads a scene (meshes, materials, camera, transport settings).");
+    b.category("Input").doc(
+        "Loads a scene (meshes, materials, camera, transport settings) at the frame evaluated.");
+    b.timeDependent(frameKey);
     b.output("scene", PortType::Scene);
-    b.addPath("file", PathRole::Input).describe("envylight-scene JSON file, relative to the graph file");
-    b.addPath("cache_dir", PathRole::Output).describe("folder of transport caches; empty: $ENVY_CACHE_DIR or ~/.cache/envylight");
+    b.addPath("file", PathRole::Input).describe("envylight-scene JSON file, relative to the graph file").referencedFiles =
+        meshesOf;
+    b.addPath("cache_dir", PathRole::Output)
+        .describe("folder of transport caches; empty: $ENVY_CACHE_DIR or ~/.cache/envylight");
+}
+
+/// The file's description, read once and shared by every frame evaluated while a scene made
+/// from it is alive (the evaluator's store is weak; each scene holds its description). A new
+/// stamp of the scene file, or a mesh changed on disk, reads the file again.
+std::shared_ptr<const SceneDescription> description(SharedResources& resources, const std::string& file) {
+    const FileStamp stamp = FileStamp::of(file);
+    Hasher h;
+    h.str("envy.Scene/description").str(file).pod(stamp.size).pod(stamp.modified);
+    auto read = [&] { return loadSceneDescription(file); };
+    auto d = resources.acquire<SceneDescription>(h.digest(), read);
+    if (d->filesChanged()) {
+        // A mesh changed since (the scene file did not: it is in the key). Key the new read by
+        // the stamps now, so the frames that follow share it too.
+        for (const FileStamp& input : d->inputs()) {
+            const FileStamp now = FileStamp::of(input.path);
+            h.pod(now.size).pod(now.modified);
+        }
+        d = resources.acquire<SceneDescription>(h.digest(), read);
+    }
+    return d;
+}
+
+/// What the cache key needs of a scene file, read once per file stamp for the process (a
+/// few integers and names, where holding the description itself would keep its meshes).
+struct FileFacts {
+    std::optional<KeyRange> keys;     ///< the key range; none for a static file
+    std::vector<std::string> meshes;  ///< the files it reads besides itself
+};
+
+/// The facts of \p file, or null if it cannot be read (evaluating it reports why).
+std::shared_ptr<const FileFacts> factsOf(const std::string& file) {
+    static std::mutex mu;
+    static std::map<std::tuple<std::string, uint64_t, int64_t>, std::shared_ptr<const FileFacts>> facts;
+    const FileStamp stamp = FileStamp::of(file);
+    const auto key = std::make_tuple(file, stamp.size, stamp.modified);
+    std::lock_guard lock(mu);
+    if (auto it = facts.find(key); it != facts.end()) return it->second;
+    std::shared_ptr<const FileFacts> f;
+    try {
+        auto d = loadSceneDescription(file);
+        auto made = std::make_shared<FileFacts>();
+        made->keys = d->keyRange();
+        for (const FileStamp& input : d->inputs())
+            if (input.path != file) made->meshes.push_back(input.path);
+        f = std::move(made);
+    } catch (const std::exception&) {
+        return nullptr;  // not remembered: a fixed file is read again
+    }
+    facts.emplace(key, f);
+    return f;
+}
+
+/// Frames with equal keys give equal scenes: 0 for a static file, else the frame clamped to
+/// the file's key range (values hold outside it). A file that cannot be read keys by the
+/// frame; evaluating it then reports why. (Keys live in the scene file, not in meshes.)
+int64_t frameKey(const std::vector<ParamValue>& params, int frame) {
+    const std::string& file = std::get<std::string>(params[0]);  // "file", declared first
+    auto facts = file.empty() ? nullptr : factsOf(file);
+    if (!facts) return frame;
+    return facts->keys ? std::clamp(frame, facts->keys->first, facts->keys->last) : 0;
+}
+
+/// The meshes the scene reads, whose stamps enter the key with the scene file's: an edited
+/// mesh is noticed without touching the scene file.
+std::vector<std::string> meshesOf(const std::string& file) {
+    auto facts = factsOf(file);
+    return facts ? facts->meshes : std::vector<std::string>{};
 }
 
 void evaluate(EvalContext& ctx) {
     const std::string& file = ctx.getPath("file");
     if (file.empty()) throw Error("parameter 'file' names no scene file");
-    auto scene = std::make_shared<const Scene>(loadScene(file));
+    auto scene = std::make_shared<const Scene>(description(ctx.resources(), file)->at(ctx.frame()));
     const uint64_t hash = scene->contentHash();
     // One store per scene content: two Scene nodes reading the same scene (or the same file
-    // re-read after an unrelated edit) share its transport.
+    // re-read after an unrelated edit, or two frames where nothing moved) share its transport.
     auto store = ctx.resources().acquire<SharedResources>(Hasher().str("envy.Scene").pod(hash).digest(), [] {
         return std::make_shared<const SharedResources>(SharedResources::Holding::Strong);
     });

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "core/util/error.h"
 #include "test_util.h"
@@ -166,8 +168,8 @@ TEST(SceneLoader, FileAndSyntaxErrors) {
               "S: /format: expected \"envylight-scene\", found the string \"envylight-graph\": not an "
               "envylight scene file");
     EXPECT_EQ(loadError(dir, "{ \"format\": \"envylight-scene\" }"), "S: /: missing key 'version'");
-    EXPECT_EQ(loadError(dir, "{ \"format\": \"envylight-scene\", \"version\": 2 }"),
-              "S: /version: the file is version 2, newer than this program, which reads up to version 1; "
+    EXPECT_EQ(loadError(dir, "{ \"format\": \"envylight-scene\", \"version\": 3 }"),
+              "S: /version: the file is version 3, newer than this program, which reads up to version 2; "
               "update envyLight to load it");
     EXPECT_EQ(loadError(dir, "{ \"format\": \"envylight-scene\", \"version\": 0 }"),
               "S: /version: version must be at least 1, found 0");
@@ -264,41 +266,51 @@ TEST(SceneLoader, MeshErrorsCarryTheJsonPathAndTheMeshLocation) {
     EXPECT_EQ(s.objects[0].triangleCount, 12u);
 }
 
-TEST(SceneLoader, ShippedScenesLoadWithObjectsOnTheGroundAndInView) {
-    if (test::sampleMesh("bunny00.off").empty())
-        GTEST_SKIP() << "sample meshes not installed (scripts/fetch-samples.sh)";
+TEST(SceneLoader, ShippedScenesLoadWithObjectsOnTheGroundAndInViewAtEveryFrame) {
+    const bool samples = !test::sampleMesh("bunny00.off").empty();
     const std::filesystem::path dir = std::filesystem::path(ENVY_SOURCE_DIR) / "graphs" / "scenes";
-    int count = 0;
+    int count = 0, animated = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         const std::string p = entry.path().string();
         if (!p.ends_with(".scene.json")) continue;
+        std::ifstream in(p);
+        const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        // Scenes of the sample meshes need scripts/fetch-samples.sh; primitive scenes do not.
+        if (!samples && text.find("data/samples/") != std::string::npos) continue;
         ++count;
         SCOPED_TRACE(p);
-        const Scene s = loadScene(p);
-        size_t ground = s.objects.size();
-        for (size_t i = 0; i < s.objects.size(); ++i)
-            if (s.objects[i].name == "ground") ground = i;
-        ASSERT_LT(ground, s.objects.size());
-        const float groundY = objectBounds(s, ground).hi.y;
-        for (size_t i = 0; i < s.objects.size(); ++i) {
-            if (i == ground) continue;
-            const Bounds b = objectBounds(s, i);
-            // Resting on the plane: touching it, not floating, not sunk.
-            EXPECT_NEAR(b.lo.y, groundY, 2e-3f) << s.objects[i].name;
-            // Framed: every bounding-box corner projects inside the image.
-            for (int c = 0; c < 8; ++c) {
-                const Vec3 corner((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y,
-                                  (c & 4) ? b.hi.z : b.lo.z);
-                Vec2 px;
-                ASSERT_TRUE(s.camera.project(corner, &px));
-                EXPECT_GT(px.x, 0);
-                EXPECT_LT(px.x, s.camera.width);
-                EXPECT_GT(px.y, 0);
-                EXPECT_LT(px.y, s.camera.height);
+        const auto description = loadSceneDescription(p);
+        const std::optional<KeyRange> range = description->keyRange();
+        animated += description->animated();
+        for (int frame = range ? range->first : 1; frame <= (range ? range->last : 1); ++frame) {
+            SCOPED_TRACE("frame " + std::to_string(frame));
+            const Scene s = description->at(frame);
+            size_t ground = s.objects.size();
+            for (size_t i = 0; i < s.objects.size(); ++i)
+                if (s.objects[i].name == "ground") ground = i;
+            ASSERT_LT(ground, s.objects.size());
+            const float groundY = objectBounds(s, ground).hi.y;
+            for (size_t i = 0; i < s.objects.size(); ++i) {
+                if (i == ground) continue;
+                const Bounds b = objectBounds(s, i);
+                // Resting on the plane: touching it, not floating, not sunk.
+                EXPECT_NEAR(b.lo.y, groundY, 2e-3f) << s.objects[i].name;
+                // Framed: every bounding-box corner projects inside the image.
+                for (int c = 0; c < 8; ++c) {
+                    const Vec3 corner((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y,
+                                      (c & 4) ? b.hi.z : b.lo.z);
+                    Vec2 px;
+                    ASSERT_TRUE(s.camera.project(corner, &px));
+                    EXPECT_GT(px.x, 0);
+                    EXPECT_LT(px.x, s.camera.width);
+                    EXPECT_GT(px.y, 0);
+                    EXPECT_LT(px.y, s.camera.height);
+                }
             }
         }
     }
-    EXPECT_GE(count, 3);
+    EXPECT_GE(count, samples ? 4 : 1);
+    EXPECT_GE(animated, 1) << "graphs/scenes/ holds an animated sample";
 }
 
 TEST(SceneLoader, DemoSceneMatchesThePaperSettings) {

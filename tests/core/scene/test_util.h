@@ -38,6 +38,21 @@ private:
     std::filesystem::path path_;
 };
 
+/// The message of the envy::Error that \p load throws, with \p dir's path replaced by "D"
+/// (so expectations read as a user sees them, less the scratch folder); "no error" if none.
+template <class F>
+std::string errorOf(const TempDir& dir, F&& load) {
+    try {
+        load();
+    } catch (const std::exception& e) {
+        std::string m = e.what();
+        const std::string d = dir.path().string();
+        for (size_t p; (p = m.find(d)) != std::string::npos;) m.replace(p, d.size(), "D");
+        return m;
+    }
+    return "no error";
+}
+
 /// Path of a sample mesh, or "" when the sample data is not installed.
 inline std::string sampleMesh(const std::string& name) {
     const std::string p = std::string(ENVY_SAMPLES_DIR) + "/meshes/" + name;
