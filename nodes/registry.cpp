@@ -103,6 +103,9 @@ void registerBuiltinNodeTypes(NodeRegistry& reg) {
     registerWrite(reg);
     registerWriteImage(reg);
     registerRender(reg);
+    // Layers to and from an external editor, with their selection (§6).
+    registerWriteLayers(reg);
+    registerReadLayers(reg);
     // Selection (§3.1) and layer plumbing.
     registerSelect(reg);
     registerFillIn(reg);
@@ -116,8 +119,6 @@ void registerBuiltinNodeTypes(NodeRegistry& reg) {
     registerTranslateShadow(reg);
     registerBlur(reg);
     registerSharpen(reg);
-    // Not yet registered, awaiting core support: WriteLayers / ReadLayers (Lf, Lb and the
-    // selection context to and from disk; the context has no file form yet).
 }
 
 const NodeRegistry& builtinNodeRegistry() {

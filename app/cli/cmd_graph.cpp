@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/args.h"
+#include "core/edit/layers_io.h"
 #include "core/util/error.h"
 #include "core/util/progress.h"
 #include "nodes/evaluator.h"
@@ -63,7 +64,8 @@ void setPathParam(GraphData& g, const std::string& id, size_t param, std::string
     g.nodes[id] = std::move(n);
 }
 
-/// The nodes rendered by default: sinks, i.e. types without outputs (Write, WriteImage).
+/// The nodes rendered by default: sinks, i.e. types without outputs (Write, WriteImage,
+/// WriteLayers).
 bool isSink(const Node& n) { return n.type->outputs.empty(); }
 
 /// The files node \p n writes at \p frame: its Output paths, frame-expanded and resolved.
@@ -73,7 +75,11 @@ std::vector<std::string> outputFiles(const GraphData& g, const Node& n, int fram
         const ParamSpec& s = n.type->params[i];
         if (s.type != ParamType::Path || s.pathRole != PathRole::Output) continue;
         const auto* raw = std::get_if<std::string>(&n.params[i].constant());
-        if (raw && !raw->empty()) out.push_back(resolvePath(g.baseDir, expandFramePattern(*raw, frame)));
+        if (!raw || raw->empty()) continue;
+        std::string file = resolvePath(g.baseDir, expandFramePattern(*raw, frame));
+        // WriteLayers' path is a base name: its set is named by the sidecar.
+        if (n.type->id == "envy.WriteLayers") file = layersFiles(layersBaseName(file)).sidecar;
+        out.push_back(std::move(file));
     }
     return out;
 }
@@ -135,7 +141,7 @@ int runGraphRender(const std::vector<std::string>& argv) {
     } else {
         for (const auto& [id, n] : g.nodes)
             if (isSink(*n)) targets.push_back(id);
-        if (targets.empty()) throw Error(path, "the graph has no Write or WriteImage node (name one with --node ID)");
+        if (targets.empty()) throw Error(path, "the graph has no Write, WriteImage or WriteLayers node (name one with --node ID)");
     }
 
     // --out: relative output paths resolve against DIR instead of the graph's folder; --cache:
@@ -259,7 +265,7 @@ int runGraphInfo(const std::string& path) {
         if (isSink(*n)) sinks.push_back(id);
     std::string sinkText;
     for (const std::string& s : sinks) sinkText += (sinkText.empty() ? "" : ", ") + s;
-    std::printf("  writes:      %s\n", sinks.empty() ? "nothing (no Write or WriteImage node)" : sinkText.c_str());
+    std::printf("  writes:      %s\n", sinks.empty() ? "nothing (no Write, WriteImage or WriteLayers node)" : sinkText.c_str());
     const std::vector<std::string> loose = unconnectedInputs(g);
     std::printf("  problems:    none%s\n", loose.empty() ? "" : " (the graph is unfinished:)");
     for (const std::string& l : loose) std::printf("    warning: %s\n", l.c_str());

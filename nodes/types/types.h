@@ -9,6 +9,8 @@ void registerEnvMap(NodeRegistry& reg);              // envmap.cpp      "envy.En
 void registerScene(NodeRegistry& reg);               // scene.cpp       "envy.Scene"
 void registerWrite(NodeRegistry& reg);               // write.cpp       "envy.Write"
 void registerWriteImage(NodeRegistry& reg);          // write_image.cpp "envy.WriteImage"
+void registerWriteLayers(NodeRegistry& reg);         // write_layers.cpp "envy.WriteLayers"
+void registerReadLayers(NodeRegistry& reg);          // read_layers.cpp "envy.ReadLayers"
 void registerRender(NodeRegistry& reg);              // render.cpp      "envy.Render"
 void registerSelect(NodeRegistry& reg);              // select.cpp      "envy.Select"
 void registerFillIn(NodeRegistry& reg);              // fill_in.cpp     "envy.FillIn"

@@ -21,9 +21,9 @@ TEST(BuiltinTypes, AreRegisteredOnceWithConsistentDeclarations) {
     const NodeRegistry& reg = builtinNodeRegistry();
     std::vector<std::string> ids = reg.ids();
     EXPECT_EQ(ids, (std::vector<std::string>{"envy.Blur", "envy.Brightness", "envy.Contrast", "envy.EnvMap", "envy.FillIn",
-                                             "envy.Merge", "envy.Render", "envy.Rotate", "envy.Scene", "envy.Select",
-                                             "envy.Sharpen", "envy.Swap", "envy.TranslateHighlight", "envy.TranslateShadow",
-                                             "envy.Write", "envy.WriteImage"}));
+                                             "envy.Merge", "envy.ReadLayers", "envy.Render", "envy.Rotate", "envy.Scene",
+                                             "envy.Select", "envy.Sharpen", "envy.Swap", "envy.TranslateHighlight",
+                                             "envy.TranslateShadow", "envy.Write", "envy.WriteImage", "envy.WriteLayers"}));
     std::set<std::string> names;
     for (const NodeType* t : reg.types()) {
         EXPECT_FALSE(t->category.empty()) << t->id;
