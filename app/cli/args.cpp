@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "core/util/error.h"
 
@@ -86,6 +87,28 @@ float Args::getFloat(const std::string& opt, float fallback) const {
     if (s.empty() || *end != '\0' || !std::isfinite(v))
         throw Error(command_, "option " + opt + " expects a finite number, got '" + s + "'");
     return v;
+}
+
+int parseFrameNumber(const std::string& option, const std::string& text, const std::string& whole) {
+    size_t used = 0;
+    int v = 0;
+    try {
+        v = std::stoi(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (text.empty() || used != text.size())
+        throw Error(option, std::string("expected ") + (option == "--frame" ? "a frame number" : "A-B or A (frame numbers)") +
+                                ", got '" + whole + "'");
+    return v;
+}
+
+std::pair<int, int> parseFrameRange(const std::string& s) {
+    const size_t dash = s.find('-', 1);
+    const int first = parseFrameNumber("--frames", dash == std::string::npos ? s : s.substr(0, dash), s);
+    const int last = dash == std::string::npos ? first : parseFrameNumber("--frames", s.substr(dash + 1), s);
+    if (last < first) throw Error("--frames", "the range " + s + " ends before it starts");
+    return {first, last};
 }
 
 }  // namespace envy::cli

@@ -1,6 +1,7 @@
 #pragma once
 /// \file A small, strict argument parser: unknown options are errors, not ignored.
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -32,5 +33,12 @@ private:
     std::map<std::string, std::vector<std::string>> values_;
     bool help_ = false;
 };
+
+/// A frame number (an integer, possibly negative) given to \p option ("--frame"); \p whole
+/// is what the user typed, for the message. Throws envy::Error(option, …).
+int parseFrameNumber(const std::string& option, const std::string& text, const std::string& whole);
+/// "A-B" or "A" given to --frames, as {A, B} ("-2--1" works: the separator is the first '-'
+/// that is not a leading sign). Throws envy::Error("--frames", …), also if B < A.
+std::pair<int, int> parseFrameRange(const std::string& s);
 
 }  // namespace envy::cli

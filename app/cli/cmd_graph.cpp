@@ -37,24 +37,8 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 
 /// "3", "1-48" or "-2--1" → the inclusive range; throws on anything else.
 FrameRange parseFrames(const std::string& s) {
-    auto number = [&](const std::string& t) {
-        size_t used = 0;
-        int v = 0;
-        try {
-            v = std::stoi(t, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (t.empty() || used != t.size()) throw Error("--frames", "expected A-B or A (frame numbers), got '" + s + "'");
-        return v;
-    };
-    // The separator is the first '-' that is not a leading sign.
-    const size_t dash = s.find('-', 1);
-    FrameRange r;
-    r.start = number(dash == std::string::npos ? s : s.substr(0, dash));
-    r.end = dash == std::string::npos ? r.start : number(s.substr(dash + 1));
-    if (r.end < r.start) throw Error("--frames", "the range " + s + " ends before it starts");
-    return r;
+    const auto [first, last] = parseFrameRange(s);
+    return FrameRange{first, last};
 }
 
 /// Replaces Path parameter \p param of node \p id with \p value (nodes are shared: copy, then swap in).

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "app/cli/args.h"
 #include "app/cli/display_options.h"
@@ -63,36 +64,16 @@ struct Frames {
     bool asked = false;  ///< --frame or --frames given
 };
 
-/// "F" → F: an integer, possibly negative.
-int frameNumber(const std::string& option, const std::string& text, const std::string& whole) {
-    size_t used = 0;
-    int v = 0;
-    try {
-        v = std::stoi(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (text.empty() || used != text.size())
-        throw Error(option, std::string("expected ") + (option == "--frame" ? "a frame number" : "A-B or A (frame numbers)") +
-                                ", got '" + whole + "'");
-    return v;
-}
-
-/// --frame F or --frames A-B ("A-B", "A", "-2--1": the separator is the first '-' that is not
-/// a leading sign); frame 1 when neither is given.
+/// --frame F or --frames A-B (args.h); frame 1 when neither is given.
 Frames framesOf(const Args& args) {
     Frames f;
     if (args.has("--frame") && args.has("--frames"))
         throw Error("--frames", "give --frame F (one frame) or --frames A-B (a range), not both");
     if (args.has("--frame")) {
-        f.first = f.last = frameNumber("--frame", args.get("--frame"), args.get("--frame"));
+        f.first = f.last = parseFrameNumber("--frame", args.get("--frame"), args.get("--frame"));
         f.asked = true;
     } else if (args.has("--frames")) {
-        const std::string s = args.get("--frames");
-        const size_t dash = s.find('-', 1);
-        f.first = frameNumber("--frames", dash == std::string::npos ? s : s.substr(0, dash), s);
-        f.last = dash == std::string::npos ? f.first : frameNumber("--frames", s.substr(dash + 1), s);
-        if (f.last < f.first) throw Error("--frames", "the range " + s + " ends before it starts");
+        std::tie(f.first, f.last) = parseFrameRange(args.get("--frames"));
         f.range = f.asked = true;
     }
     return f;

@@ -15,8 +15,8 @@ int runSelect(const std::vector<std::string>& args);
 
 namespace {
 const Command kCommands[] = {
-    {"precompute", "precompute SCENE [--cache DIR]", runPrecompute},
-    {"render", "render SCENE --env MAP [--out DIR] | render GRAPH.envy [--frames A-B] [--node ID]... [--out DIR]", runRender},
+    {"precompute", "precompute SCENE [--frame F | --frames A-B] [--cache DIR]", runPrecompute},
+    {"render", "render SCENE --env MAP [--frame F | --frames A-B] [--out DIR] | render GRAPH.envy [--frames A-B] [--node ID]... [--out DIR]", runRender},
     {"convert", "convert IN OUT [--to latlong|cube] [--face-res N] [--rotate-deg X Y Z]", runConvert},
     {"info", "info FILE", runInfo},
     {"select", "select SCENE --env MAP --strokes STROKES.json", runSelect},

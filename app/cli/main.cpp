@@ -18,13 +18,13 @@ void printUsage(FILE* out) {
         "usage: envylight <command> [options]\n"
         "\n"
         "commands:\n"
-        "  precompute SCENE [--cache DIR]          trace and store the scene's transport\n"
-        "  render SCENE --env MAP [--out DIR]      render the scene lit by MAP (EXR + PNG)\n"
+        "  precompute SCENE [--frames A-B]         trace and store the scene's transport\n"
+        "  render SCENE --env MAP [--frames A-B]   render the scene lit by MAP (EXR + PNG)\n"
         "  render GRAPH.envy [--frames A-B]        evaluate a node graph's writers per frame\n"
         "  convert IN OUT [--to latlong|cube] [--face-res N] [--rotate-deg X Y Z]\n"
         "  info FILE                               describe an env map, scene, cache or graph\n"
         "  select SCENE --env MAP --strokes FILE   split the map into feature layers (§3.1)\n"
-        "  bench [--quick] [--json]                measure speed and accuracy\n"
+        "  bench [--quick] [--json] [--only S]     measure speed and accuracy\n"
         "\n"
         "Run 'envylight <command> --help' for a command's options; docs/cli.md has them all.\n",
         out);

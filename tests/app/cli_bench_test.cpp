@@ -41,5 +41,23 @@ TEST(CliBench, QuickJsonHasEveryKey) {
     EXPECT_TRUE(j["select_ms"].contains("warm"));
 }
 
+TEST(CliBench, OnlyRunsTheSectionsNamed) {
+    if (!std::filesystem::exists(std::filesystem::path(ENVY_SAMPLES_DIR) / "hdri" / "sunset.exr"))
+        GTEST_SKIP() << "no sample data in " << ENVY_SAMPLES_DIR;
+    CliSandbox box;
+    const CliRun r = box.run({"bench", "--quick", "--json", "--only", "edits", "--cache", box.file("cache")}, 300);
+    expectSuccess(r);
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.contains("select_ms")) << r.out;
+    EXPECT_TRUE(j.contains("edit_ms")) << r.out;
+    for (const char* key : {"relight_ms", "precompute_s", "prt_rel_error", "graph_update_ms"})
+        EXPECT_FALSE(j.contains(key)) << key << " in\n" << r.out;
+    size_t transports = 0;  // no precompute was asked for
+    for (const auto& e : std::filesystem::directory_iterator(box.file("cache"))) transports += e.path().extension() == ".envt";
+    EXPECT_EQ(transports, 0u);
+    expectUserError(box.run({"bench", "--only", "edits,relite"}),
+                    {"--only: unknown section 'relite' (sections: precompute, relight, error, edits, graph)"});
+}
+
 }  // namespace
 }  // namespace envy::test
