@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app/cli/args.h"
+#include "core/edit/warp.h"
 #include "core/envmap/convert.h"
 #include "core/envmap/envmap_io.h"
 #include "core/util/error.h"
@@ -39,7 +40,7 @@ int runConvert(const std::vector<std::string>& argv) {
     CubeMap map = std::move(file.map);
     if (args.has("--rotate-deg")) {
         const std::vector<float> r = args.getFloats("--rotate-deg");
-        map = rotate(map, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));
+        map = rotateMap(map, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));  // energy kept, suns never lost
     }
     const int height = args.getInt("--height", to == "latlong" && file.layout == EnvmapLayout::LatLong ? file.height : 0);
     writeEnvMap(out, map, to == "cube" ? EnvmapLayout::Cube : EnvmapLayout::LatLong, height);

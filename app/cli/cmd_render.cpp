@@ -13,6 +13,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/display_options.h"
+#include "core/edit/warp.h"
 #include "core/envmap/convert.h"
 #include "core/envmap/envmap_io.h"
 #include "core/image/exr_io.h"
@@ -188,7 +189,7 @@ int runRender(const std::vector<std::string>& argv) {
     if (env.faceRes() < n) env = resample(env, n);
     if (args.has("--env-rotate-deg")) {
         const std::vector<float> r = args.getFloats("--env-rotate-deg");
-        env = rotate(env, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));
+        env = rotateMap(env, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));  // core/edit/warp.h
     }
 
     // A range writes NAME.0001.exr, … (as graph writers' '####'); a name with its own '#'s

@@ -3,6 +3,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/edit/cube_topology.h"
@@ -40,8 +41,11 @@ CubeMap rotateMap(const CubeMap& map, const Mat3& r) {
     // Texels within two steps of the source's non-zero texels: a destination whose
     // pre-image lands elsewhere reads only zeros (its bilinear and supersampled reads stay
     // within that reach), so it is skipped. Foreground layers are mostly zero.
-    std::vector<uint8_t> near(map.texelCount(), 0);
-    for (uint32_t k = 0; k < map.texelCount(); ++k)
+    // A dense map (a whole environment, not a foreground layer) is near everywhere: skip
+    // the neighbour walk, which would cost 84 visits per texel for nothing.
+    const size_t lit = size_t(std::count_if(map.texels().begin(), map.texels().end(), [](const Rgb& c) { return c != Rgb(0); }));
+    std::vector<uint8_t> near(map.texelCount(), lit * 4 > map.texelCount() ? 1 : 0);
+    for (uint32_t k = 0; k < map.texelCount() && lit * 4 <= map.texelCount(); ++k)
         if (map[k] != Rgb(0)) {
             near[k] = 1;
             for (uint32_t a : topo.neighbours(k)) {

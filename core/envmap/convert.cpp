@@ -121,20 +121,6 @@ CubeMap resample(const CubeMap& src, int target) {
     return fillCube(target, s, [&](const Vec3& d) { return src.sampleBilinear(d); });
 }
 
-CubeMap rotate(const CubeMap& src, const Mat3& r) {
-    // L'(ω) = L(R⁻¹ω) read bilinearly at each texel centre: an exact identity for R = I
-    // (no blur from supersampling), then a global per-channel rescale so ∫L dω, which a
-    // rotation preserves, is kept exactly despite interpolation.
-    const Mat3 inverse = glm::transpose(r);
-    CubeMap out = fillCube(src.faceRes(), 1, [&](const Vec3& d) { return src.sampleBilinear(inverse * d); });
-    const Rgb before = src.integral(), after = out.integral();
-    Rgb scale(1);
-    for (int c = 0; c < 3; ++c)
-        if (after[c] > 0 && before[c] > 0) scale[c] = before[c] / after[c];
-    out *= scale;
-    return out;
-}
-
 ImageRgb hemispheres(const CubeMap& src, int size) {
     ImageRgb out(2 * size, size);
     tbb::parallel_for(0, size, [&](int y) {

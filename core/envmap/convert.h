@@ -21,9 +21,6 @@ CubeMap downsample(const CubeMap& src, int targetFaceRes);
 /// supersampled bilinear resampling.
 CubeMap resample(const CubeMap& src, int targetFaceRes);
 
-/// L'(ω) = L(R⁻¹ω): the map turned by R (a light at direction d moves to R·d).
-CubeMap rotate(const CubeMap& src, const Mat3& r);
-
 /// Top (+Y) and bottom (−Y) hemispheres as two discs side by side, as in the paper's
 /// Fig. 1: angular (equidistant) projection, disc radius = \p size/2, seen from above
 /// for the top (+X right, −Z up) and from below for the bottom. Outside the discs is 0.

@@ -72,21 +72,6 @@ TEST(Convert, ResampleUpAndDownKeepsEnergy) {
     expectEnergyClose(resample(m, 12).integral(), m.integral(), 0.005);
 }
 
-TEST(Convert, RotationBy360IsIdentityAndRotationMovesTheSun) {
-    const CubeMap m = skyCube(16);
-    const CubeMap same = rotate(m, eulerXyzDegrees(Vec3(0, 360, 0)));
-    for (size_t k = 0; k < m.texelCount(); ++k) EXPECT_NEAR(glm::distance(same[k], m[k]), 0, 1e-3f * (1 + m[k].r));
-    const Mat3 r = eulerXyzDegrees(Vec3(0, 90, 0));
-    const CubeMap turned = rotate(m, r);
-    expectEnergyClose(turned.integral(), m.integral(), 1e-5);
-    const Vec3 sun = glm::normalize(Vec3(0.3f, 0.5f, -0.8f));
-    EXPECT_LT(glm::distance(turned.brightestDirection(), r * sun), 0.15f);
-    // Four quarter turns come back.
-    CubeMap q = m;
-    for (int i = 0; i < 4; ++i) q = rotate(q, r);
-    EXPECT_LT(glm::distance(q.brightestDirection(), m.brightestDirection()), 0.15f);
-}
-
 TEST(Convert, HemispheresShowPolesAtDiscCentres) {
     CubeMap m(8);
     for (size_t k = 0; k < m.texelCount(); ++k) m[k] = Rgb(m.direction(k).y > 0 ? 1.0f : 0.0f, m.direction(k).y < 0 ? 1.0f : 0.0f, 0);
