@@ -25,6 +25,13 @@ void MapBasis::rememberRender(uint64_t key, const std::shared_ptr<const ImageRgb
     renders_.emplace_back(key, render);
 }
 
+bool MapBasis::seenBy(uint64_t key) const {
+    std::lock_guard lock(mu_);
+    if (std::find(seen_.begin(), seen_.end(), key) != seen_.end()) return true;
+    seen_.push_back(key);
+    return false;
+}
+
 LinearMap::LinearMap(std::vector<Term> terms, std::shared_ptr<const CubeMap> sum)
     : terms_(std::move(terms)), sum_(std::move(sum)) {
     faceRes_ = terms_.empty() ? 0 : terms_.front().basis->map().faceRes();

@@ -37,11 +37,14 @@ public:
     std::shared_ptr<const ImageRgb> findRender(uint64_t key) const;
     /// Thread-safe. Remembers \p render for \p key (weakly; dead entries are dropped).
     void rememberRender(uint64_t key, const std::shared_ptr<const ImageRgb>& render) const;
+    /// Thread-safe. Whether a render for \p key has met this basis before (marking it so).
+    bool seenBy(uint64_t key) const;
 
 private:
     std::shared_ptr<const CubeMap> map_;
     mutable std::mutex mu_;
     mutable std::vector<std::pair<uint64_t, std::weak_ptr<const ImageRgb>>> renders_;
+    mutable std::vector<uint64_t> seen_;
 };
 
 /// Σ_i c_i·B_i with RGB weights c_i over shared basis maps of one face resolution.

@@ -154,6 +154,11 @@ void relightInto(const CompressedTransport& transport, std::span<const WaveletLi
             args.lights[l] = lights[first + l];
             args.out[l] = out[first + l].pixels.data();
         }
+        std::vector<float> pairs;
+        if (prt_detail::usesPairTable(k, transport, args.layers)) {
+            pairs = prt_detail::pairTable(*args.lights[0], *args.lights[1]);
+            args.pairs = pairs.data();
+        }
         tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 64),
                           [&](const tbb::blocked_range<size_t>& r) {
                               prt_detail::relightRange(k, args, r.begin(), r.end());

@@ -139,6 +139,41 @@ ENVY_AVX512 void sharedAvx512(const KernelArgs& a, size_t p0, size_t p1) {
     }
 }
 
+// Two lights from the interleaved pair table: per two terms one 32-byte load and one insert
+// give (light₁, light₂) of term t and of term t+1; the terms' value quads are duplicated
+// to match by one shuffle per two terms.
+// (light₁, light₂) of coefficient i, then of coefficient j.
+ENVY_AVX512 inline __m512 pairQuads(const float* pairs, uint16_t i, uint16_t j) {
+    const __m512d lo = _mm512_castpd256_pd512(_mm256_loadu_pd(reinterpret_cast<const double*>(pairs + 8 * size_t(i))));
+    return _mm512_castpd_ps(
+        _mm512_insertf64x4(lo, _mm256_loadu_pd(reinterpret_cast<const double*>(pairs + 8 * size_t(j))), 1));
+}
+
+ENVY_AVX512 void sharedAvx512Pair(const KernelArgs& a, size_t p0, size_t p1) {
+    const auto& t = *a.transport;
+    const auto& off = t.view().offsets;
+    const uint64_t* terms = t.sharedTerms();
+    const float* pairs = a.pairs;
+    for (size_t p = p0; p < p1; ++p) {
+        __m512 acc0 = _mm512_setzero_ps(), acc1 = _mm512_setzero_ps();
+        const uint64_t* tp = terms + off[p];
+        const uint64_t* end = terms + off[p + 1];
+        for (; tp < end; tp += 4) {  // lists are padded to 8 terms
+            const __m512 v = _mm512_maskz_cvtph_ps(0x7777, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tp)));
+            const auto* ix = reinterpret_cast<const uint16_t*>(tp);
+            const __m512 v01 = _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 1, 0, 0));  // q0 q0 q1 q1
+            const __m512 v23 = _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(3, 3, 2, 2));  // q2 q2 q3 q3
+            acc0 = _mm512_fmadd_ps(v01, pairQuads(pairs, ix[3], ix[7]), acc0);
+            acc1 = _mm512_fmadd_ps(v23, pairQuads(pairs, ix[11], ix[15]), acc1);
+        }
+        alignas(64) float f[16];
+        _mm512_store_ps(f, _mm512_add_ps(acc0, acc1));
+        const float s = t.view().scales[p];
+        a.out[0][p] = Rgb(f[0] + f[8], f[1] + f[9], f[2] + f[10]) * s + scalingPart(t, *a.lights[0], p);
+        a.out[1][p] = Rgb(f[4] + f[12], f[5] + f[13], f[6] + f[14]) * s + scalingPart(t, *a.lights[1], p);
+    }
+}
+
 template <size_t L>
 ENVY_AVX512 void channelAvx512(const KernelArgs& a, size_t p0, size_t p1) {
     const auto& t = *a.transport;
@@ -283,7 +318,29 @@ bool cpuHasAvx512() {
 #endif
 }
 
+bool usesPairTable(Kernel kernel, const CompressedTransport& transport, size_t layers) {
+#ifdef ENVY_PRT_X86
+    return kernel == Kernel::Avx512 && !transport.perChannel() && layers == 2;
+#else
+    (void)kernel, (void)transport, (void)layers;
+    return false;
+#endif
+}
+
+std::vector<float> pairTable(const WaveletLight& a, const WaveletLight& b) {
+    std::vector<float> out(8 * a.size());
+    for (size_t k = 0; k < a.size(); ++k)
+        for (int c = 0; c < 3; ++c) {
+            out[8 * k + size_t(c)] = a.channel(c)[k];
+            out[8 * k + 4 + size_t(c)] = b.channel(c)[k];
+        }
+    return out;
+}
+
 void relightRange(Kernel kernel, const KernelArgs& args, size_t p0, size_t p1) {
+#ifdef ENVY_PRT_X86
+    if (args.pairs && usesPairTable(kernel, *args.transport, args.layers)) return sharedAvx512Pair(args, p0, p1);
+#endif
     pick(kernel, args.transport->perChannel(), args.layers)(args, p0, p1);
 }
 

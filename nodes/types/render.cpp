@@ -94,6 +94,18 @@ void evaluate(EvalContext& ctx) {
     for (const LinearMap::Term& t : light->terms()) bases.push_back(t.basis.get());
     auto background = sharp ? sceneBackground(*scene, light->faceRes(), ctx) : nullptr;
     ctx.checkCancelled();
+    // Maps met for the first time, several at once (an edit upstream of a split made new
+    // layers): render their sum, one light. Per-map renders pay off only when the same maps
+    // come back with other weights, so they are made then — the next Brightness or
+    // Contrast change — and re-composed from there on.
+    bool firstMeeting = bases.size() > 1;
+    for (const MapBasis* b : bases) firstMeeting = !b->seenBy(key) && firstMeeting;
+    if (firstMeeting) {
+        ImageRgb image = relight(*transport, prepareLight(light->map(), transport->lightFaceRes()));
+        if (background) background->draw(image, light->map());
+        ctx.setOutput("image", std::make_shared<ImageValue>(std::move(image), which));
+        return;
+    }
     std::vector<std::shared_ptr<const ImageRgb>> parts(bases.size());
     renderMissing(bases, key, *transport, background.get(), ctx, parts);
     ImageRgb image = compose(*light, parts);

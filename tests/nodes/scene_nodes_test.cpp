@@ -183,8 +183,11 @@ TEST_F(SceneGraph, ScalingALayerRecomposesTheRendersAlreadyMade) {
     graph_->connect({"merge2", "envmap"}, {"render", "envmap"});
     graph_->setParam("tint", "scale", 2.0);
     image();
+    EXPECT_TRUE(lastImage_->parts().empty()) << "new maps: their sum is rendered, one light";
+    graph_->setParam("tint", "scale", 2.5);
+    image();
     const auto before = lastImage_;
-    ASSERT_EQ(before->parts().size(), 2u);  // one render per layer map
+    ASSERT_EQ(before->parts().size(), 2u);  // the same maps again: one render per layer map
 
     graph_->setParam("tint", "scale", 3.5);
     graph_->setParam("tint", "tint", glm::dvec3(1.0, 0.5, 0.25));
@@ -214,7 +217,11 @@ TEST_F(SceneGraph, AContrastChangeRecomposesAndKeepsTheOutStroke) {
     // α below 1 (β = 1 + (1 − α)·f/b > 0): within the bound, so the out stroke is kept.
     graph_->setParam("con", "alpha", 0.25);
     const Rgb low = outMean(image());
+    EXPECT_TRUE(lastImage_->parts().empty());  // first meeting of the layers: the sum
+    graph_->setParam("con", "alpha", 0.5);
+    const Rgb mid = outMean(image());
     const auto first = lastImage_;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mid[c], low[c], 0.02f * low[c]);
     graph_->setParam("con", "alpha", 0.75);
     const Rgb high = outMean(image());
     ASSERT_EQ(lastImage_->parts().size(), 2u);
