@@ -5,21 +5,19 @@
 ///
 /// fast for any k. The discrete form is a gather over texels with weights w·Ω and the
 /// kernel's integral evaluated by the same sum (so a constant map stays constant),
-/// truncated where e^{k(ω·ω'−1)} < 10⁻⁴ (whole tiles beyond the cut-off are skipped;
-/// texels inside a kept tile all count, so the truncation only ever adds accuracy).
+/// truncated where e^{k(ω·ω'−1)} < 10⁻⁴; the destinations are the map's texels.
 ///
-/// Narrow kernels (σ = 1/√k under 2·levelSigmaRatio texels of the map) are evaluated
-/// that way at the map's resolution. Wider kernels, whose result is smooth, are evaluated
-/// at destinations on the coarsest level R = N/2^m (R ≥ minLevel) where σ spans
-/// levelSigmaRatio texels, from sources box-filtered to the coarsest level where σ spans
-/// sourceSigmaRatio texels — each coarse source placed at its energy centroid, its kernel
-/// widened by its own spread, so a sun keeps its position and width — with a gaussian
-/// k_c; then a second, narrow gaussian gather (σ_i ≈ σ/√2, 0.5–0.6 coarse texels) brings
-/// the result back to full resolution, smoothly, unlike bilinear upsampling. Zonal
-/// convolutions multiply Legendre moments, so k_c is chosen for the requested kernel's
-/// first moment, E[cos θ] = A(k) = coth k − 1/k = A_c·A_i, each factor the moment the
-/// discrete step really applies on its grid: a point light spreads to the expected
-/// angular width at every level. Finally each channel is rescaled so ∫L̃ dω = ∫L dω exactly.
+/// Narrow kernels (σ = 1/√k too narrow for boxes of 2×2 texels, see levelSigmaRatio)
+/// gather the texels themselves: the exact discrete sum. Wider kernels gather boxes of
+/// texels: boxes of the coarsest halving level the kernel resolves where the light is
+/// smooth around them, smaller boxes (or the texels) where it is not. Each box is one
+/// record carrying its solid angle and its light at its energy centroid, its kernel
+/// widened by its spread about it (on the sphere: exact to second order for a gaussian
+/// patch), so the numerator and the normalisation share every record: a constant map
+/// stays exactly constant, the boxes' sampling ripple cancels where the light is smooth,
+/// and a sun or a point keeps its position and width. Kernels wider than 16 texels of a
+/// coarser level are evaluated there and interpolated. Finally each channel is rescaled
+/// so ∫L̃ dω = ∫L dω exactly. Accuracy and speed are in docs/selection-and-edits.md.
 #include "core/envmap/cubemap.h"
 #include "core/util/progress.h"
 
@@ -28,17 +26,20 @@ namespace envy {
 /// Accuracy/speed settings of blurMap() (the defaults are what the edits use; the
 /// measurements behind them are in docs/selection-and-edits.md).
 struct BlurSettings {
-    /// Destinations of a wide kernel are computed at the coarsest level where σ spans at
-    /// least this many of its texels (texel size 2/R at the face centre), then
-    /// interpolated. Below 0.7 the sampling ripple grows past 1%.
-    double levelSigmaRatio = 0.7;
-    /// Sources of a wide kernel are box-filtered to the coarsest level where σ spans at
-    /// least this many texels. 1.5 keeps sharp extended light within 0.6% (L1) of the
-    /// exact sum; 1.0 is up to twice as fast on dense layers and within 3%.
-    double sourceSigmaRatio = 1.5;
-    /// Coarsest level (texels per face edge) for wide kernels: below 16 the moment
-    /// matching of the steps stops being accurate.
-    int minLevel = 16;
+    /// Smooth light is gathered from the boxes of the coarsest level (at most a quarter
+    /// radian wide) where the kernel, widened by a box's own spread, spans at least this
+    /// many box widths at the face centre; where no box level qualifies, the texels.
+    /// 0.5 keeps dense maps within ~2·10⁻³ (L1) of the exact sum; larger is slower and
+    /// closer (0.6: within ~1.5·10⁻³, boxes up to k ≈ 3700 at 128² instead of 6100).
+    double levelSigmaRatio = 0.5;
+    /// Light that is not smooth is refined down to the coarsest level where σ spans at
+    /// least this many box widths (or the texels): 1 keeps detailed HDRIs within ~3·10⁻³;
+    /// 2 within ~1.5·10⁻³ at two to three times the cost on them.
+    double sourceSigmaRatio = 1.0;
+    /// Light is smooth around a box when, over it and its four neighbours, each channel's
+    /// second differences and the box's children's departures from its linear trend are
+    /// at most this fraction of the channel's largest value there.
+    float smoothTolerance = 0.05f;
 };
 
 /// L̃ of \p map for kernel sharpness \p k > 0 (size 1/k), energy kept exactly.
@@ -46,7 +47,7 @@ CubeMap blurMap(const CubeMap& map, double k, ProgressFn progress = {}, const Bl
 
 /// One discrete normalised gaussian gather: for every texel ω of a \p destFaceRes map,
 /// Σ_j w_j Ω_j L_j / Σ_j w_j Ω_j over the texels j of \p src, w_j = e^{κ(ω·ω_j − 1)},
-/// truncated at w < 10⁻⁴ by tiles. No energy renormalisation. Exposed for tests.
+/// truncated at w < 10⁻⁴. No energy renormalisation. Exposed for tests.
 CubeMap gaussianGather(const CubeMap& src, int destFaceRes, double kappa, ProgressFn progress = {});
 
 /// A(k) = E[cos θ] of the normalised kernel e^{k(cos θ − 1)} on the sphere:

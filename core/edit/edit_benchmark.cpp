@@ -291,15 +291,15 @@ nlohmann::json benchEdits(const EditBenchmarkOptions& o, ProgressFn progress) {
     step(0.5);
     // Blur of the foreground (sparse: the sun) and of a dense layer (the whole sky, the
     // worst case for any k); edit_ms.blur is the worst of both over all k.
-    // blur_dense_fast_ms_by_k: the same with BlurSettings::sourceSigmaRatio = 1 (the faster,
-    // less exact setting), for comparison; not part of edit_ms.
+    // blur_dense_fast_ms_by_k: the same with BlurSettings::levelSigmaRatio = 0.4 (coarser
+    // boxes: faster, less exact), for comparison; not part of edit_ms.
     nlohmann::json byK = nlohmann::json::object(), denseByK = nlohmann::json::object(),
                    fastByK = nlohmann::json::object(), byKCpu, denseByKCpu, fastByKCpu;
     Timing worstBlur;
     Layers dense = l;
     dense.background = env;
     BlurSettings fast;
-    fast.sourceSigmaRatio = 1.0;
+    fast.levelSigmaRatio = 0.4;
     for (double k : o.blurK) {
         const std::string key = std::to_string(int(std::lround(k)));
         const Timing a = timeMedian(o.repeats, [&] { blurLayer(l, k); });
