@@ -15,6 +15,7 @@
 #include "core/scene/scene_loader.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph_file.h"
+#include "tiny_scene.h"
 
 namespace envy::nodes {
 namespace {
@@ -34,27 +35,8 @@ protected:
     static void SetUpTestSuite() {
         dir_ = fs::temp_directory_path() / ("envy-layers-nodes-" + std::to_string(::getpid()));
         fs::create_directories(dir_ / "cache");
-        std::ofstream(dir_ / "tiny.scene.json") << R"({
-          "format": "envylight-scene", "version": 1,
-          "camera": {"eye": [0, 3, 3], "target": [0, 0, 0], "fov_y_deg": 50, "width": 24, "height": 24},
-          "objects": [{"name": "ball", "primitive": "sphere", "radius": 0.5, "segments": 24,
-                       "transform": {"translate": [0, 0.8, 0]}, "material": {"kd": 0.5}},
-                      {"name": "ground", "primitive": "plane", "size": 6, "material": {"kd": 0.5}}],
-          "transport": {"light_face_res": 4, "samples_per_pixel": 1}})";
-        const Vec3 sun = glm::normalize(Vec3(0.5f, 1.0f, 0.0f));
-        CubeMap env(8, Rgb(0.125f));
-        for (size_t k = 0; k < env.texelCount(); ++k)
-            if (glm::dot(env.direction(k), sun) > std::cos(glm::radians(25.0f))) env[k] = Rgb(8.0f);
-        writeEnvMap((dir_ / "sky.exr").string(), env, EnvmapLayout::Cube);
-        const Scene scene = loadScene((dir_ / "tiny.scene.json").string());
-        auto pixelOf = [&](Vec3 p) {
-            Vec2 px;
-            EXPECT_TRUE(scene.camera.project(p, &px));
-            return json::array({px.x, px.y});
-        };
-        const Vec3 centre(0, 0.8f, 0);
-        strokes_ = {{"in", {{{"points", {pixelOf(centre - sun * (centre.y / sun.y))}}, {"radius", 1.5}}}},
-                    {"out", {{{"points", {pixelOf({1.4f, 0, 0.9f})}}, {"radius", 1.5}}}}};
+        testing::writeTinySceneAndSky(dir_);
+        strokes_ = testing::tinyShadowStrokes(dir_);
     }
     static void TearDownTestSuite() { fs::remove_all(dir_); }
 

@@ -14,6 +14,7 @@
 #include "core/transport/transport_cache.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph_file.h"
+#include "tiny_scene.h"
 
 namespace envy::nodes {
 namespace {
@@ -21,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const Vec3 kSun = glm::normalize(Vec3(0.5f, 1.0f, 0.0f));
+const Vec3 kSun = testing::kTinySun;
 
 /// A folder with the scene, a sun-and-sky map (sky 0.125, sun cap of 25° at 8), and a graph
 /// EnvMap → Select(shadow of the sphere) → FillIn / Contrast / Merge, Scene → Render.
@@ -30,30 +31,9 @@ protected:
     static void SetUpTestSuite() {
         dir_ = fs::temp_directory_path() / ("envy-scene-nodes-" + std::to_string(::getpid()));
         fs::create_directories(dir_ / "cache");
-        std::ofstream(dir_ / "tiny.scene.json") << R"({
-          "format": "envylight-scene", "version": 1,
-          "camera": {"eye": [0, 3, 3], "target": [0, 0, 0], "fov_y_deg": 50, "width": 24, "height": 24},
-          "objects": [{"name": "ball", "primitive": "sphere", "radius": 0.5, "segments": 24,
-                       "transform": {"translate": [0, 0.8, 0]}, "material": {"kd": 0.5}},
-                      {"name": "ground", "primitive": "plane", "size": 6, "material": {"kd": 0.5}}],
-          "transport": {"light_face_res": 4, "samples_per_pixel": 1}})";
-        CubeMap env(8, Rgb(0.125f));
-        for (size_t k = 0; k < env.texelCount(); ++k)
-            if (glm::dot(env.direction(k), kSun) > std::cos(glm::radians(25.0f))) env[k] = Rgb(8.0f);
-        writeEnvMap((dir_ / "sky.exr").string(), env, EnvmapLayout::Cube);
-
-        // Strokes: in on the sphere's shadow, out on lit ground, at their projections.
-        const Scene scene = loadScene((dir_ / "tiny.scene.json").string());
-        auto pixelOf = [&](Vec3 p) {
-            Vec2 px;
-            EXPECT_TRUE(scene.camera.project(p, &px));
-            return json::array({px.x, px.y});
-        };
-        const Vec3 centre(0, 0.8f, 0);
-        const Vec3 shadow = centre - kSun * (centre.y / kSun.y);
-        strokes_ = {{"in", {{{"points", {pixelOf(shadow)}}, {"radius", 1.5}}}},
-                    {"out", {{{"points", {pixelOf({1.4f, 0, 0.9f})}}, {"radius", 1.5}}}}};
-        outPixel_ = pixelOf({1.4f, 0, 0.9f});
+        testing::writeTinySceneAndSky(dir_);
+        strokes_ = testing::tinyShadowStrokes(dir_);
+        outPixel_ = testing::tinyPixelOf(dir_, testing::kTinyLitGround);
     }
     static void TearDownTestSuite() { fs::remove_all(dir_); }
 
