@@ -107,17 +107,27 @@ size_t LayeredImage::indexOf(const std::string& name) const {
     throw Error("prt", "LayeredImage has no layer named '" + name + "'");
 }
 
+ImageRgb composeImages(std::span<const ImageRgb* const> images, std::span<const Rgb> weights) {
+    if (images.empty() || weights.size() != images.size())
+        throw Error("prt", "compose: " + std::to_string(weights.size()) + " weights for " +
+                               std::to_string(images.size()) + " layers");
+    ImageRgb out(images[0]->width, images[0]->height);
+    for (size_t i = 0; i < images.size(); ++i) {
+        const Rgb w = weights[i];
+        const auto& src = images[i]->pixels;
+        for (size_t p = 0; p < src.size(); ++p) out.pixels[p] += w * src[p];
+    }
+    return out;
+}
+
 ImageRgb LayeredImage::compose(std::span<const Rgb> weights) const {
     if (weights.size() != layers_.size())
         throw Error("prt", "LayeredImage::compose: " + std::to_string(weights.size()) + " weights for " +
                                std::to_string(layers_.size()) + " layers");
-    ImageRgb out(width_, height_);
-    for (size_t i = 0; i < layers_.size(); ++i) {
-        const Rgb w = weights[i];
-        const auto& src = layers_[i].pixels;
-        for (size_t p = 0; p < src.size(); ++p) out.pixels[p] += w * src[p];
-    }
-    return out;
+    if (layers_.empty()) return ImageRgb(width_, height_);
+    std::vector<const ImageRgb*> images;
+    for (const ImageRgb& l : layers_) images.push_back(&l);
+    return composeImages(images, weights);
 }
 
 ImageRgb LayeredImage::compose(std::span<const float> weights) const {

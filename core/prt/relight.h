@@ -61,6 +61,10 @@ bool kernelAvailable(Kernel k);
 Kernel resolveKernel(Kernel k);
 const char* toString(Kernel k);
 
+/// Σ_i weights[i]·images[i] per channel (images of one size). Throws envy::Error on a
+/// weight count mismatch or an empty list.
+ImageRgb composeImages(std::span<const ImageRgb* const> images, std::span<const Rgb> weights);
+
 /// Per-layer output images, re-composable without another multiply.
 class LayeredImage {
 public:

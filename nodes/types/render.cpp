@@ -52,20 +52,6 @@ void renderMissing(const std::vector<const MapBasis*>& bases, uint64_t key, cons
     }
 }
 
-/// Σ c_i·parts_i.
-ImageRgb compose(const LinearMap& light, const std::vector<std::shared_ptr<const ImageRgb>>& parts) {
-    const auto terms = light.terms();
-    ImageRgb out = *parts[0];
-    if (terms[0].weight != Rgb(1))
-        for (Rgb& p : out.pixels) p *= terms[0].weight;
-    for (size_t i = 1; i < terms.size(); ++i) {
-        const Rgb w = terms[i].weight;
-        const std::vector<Rgb>& src = parts[i]->pixels;
-        for (size_t p = 0; p < out.pixels.size(); ++p) out.pixels[p] += w * src[p];
-    }
-    return out;
-}
-
 void evaluate(EvalContext& ctx) {
     const bool layers = ctx.isConnected("layers"), envmap = ctx.isConnected("envmap");
     if (layers == envmap) throw Error(layers ? "connect layers or envmap, not both" : "connect layers or envmap");
@@ -108,7 +94,13 @@ void evaluate(EvalContext& ctx) {
     }
     std::vector<std::shared_ptr<const ImageRgb>> parts(bases.size());
     renderMissing(bases, key, *transport, background.get(), ctx, parts);
-    ImageRgb image = compose(*light, parts);
+    std::vector<const ImageRgb*> images;
+    std::vector<Rgb> weights;
+    for (size_t i = 0; i < parts.size(); ++i) {
+        images.push_back(parts[i].get());
+        weights.push_back(light->terms()[i].weight);
+    }
+    ImageRgb image = composeImages(images, weights);
     ctx.setOutput("image", std::make_shared<ImageValue>(std::move(image), which, std::move(parts)));
 }
 
