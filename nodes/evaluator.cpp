@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "core/util/heap_reserve.h"
 #include "nodes/paths.h"
 
 namespace envy::nodes {
@@ -144,6 +145,12 @@ private:
     const Node& n_;
 };
 
+/// An evaluation leaves new results on the heap; where the process keeps a touched reserve
+/// (core/util/heap_reserve.h), it is refilled in the idle time that follows.
+struct RefillAfter {
+    ~RefillAfter() { HeapReserve::poke(); }
+};
+
 }  // namespace
 
 std::shared_ptr<const NodeOutputs> EvalSession::compute(const Prepared& p) {
@@ -233,6 +240,7 @@ Evaluator::Evaluator(size_t budgetBytes) : cache_(budgetBytes) {}
 
 std::shared_ptr<const NodeOutputs> Evaluator::evaluateNode(const GraphData& g, std::string_view node, int frame,
                                                            const EvalOptions& opts) {
+    const RefillAfter refill;
     EvalSession s(*this, g, frame, opts);
     s.nodeOrThrow(node);
     return s.outputsOf(std::string(node));
@@ -240,6 +248,7 @@ std::shared_ptr<const NodeOutputs> Evaluator::evaluateNode(const GraphData& g, s
 
 ValuePtr Evaluator::evaluate(const GraphData& g, std::string_view node, std::string_view output, int frame,
                              const EvalOptions& opts) {
+    const RefillAfter refill;
     EvalSession s(*this, g, frame, opts);
     const Node& n = s.nodeOrThrow(node);
     const int port = n.type->outputIndex(output);

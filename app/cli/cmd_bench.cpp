@@ -1,5 +1,7 @@
 // envylight bench [--quick] [--json] [--cache DIR]: the speed and accuracy figures of
 // docs/benchmarks.md, measured in one run on this machine.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include "core/transport/precompute.h"
 #include "core/transport/transport_cache.h"
 #include "core/util/error.h"
+#include "core/util/heap_reserve.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph.h"
 #include "nodes/graph_file.h"
@@ -53,13 +56,24 @@ void say(bool json, const char* fmt, const std::string& what) {
     std::fflush(stdout);
 }
 
+long minorFaults() {
+    rusage r{};
+    getrusage(RUSAGE_SELF, &r);
+    return r.ru_minflt;
+}
+
 /// graph_update_ms: on graphs/demo.envy, the time from a parameter change to the updated
 /// preview image (the Render node's output), median of \p runs, each to a value not seen
 /// before (a reverted value would be a cache hit, which is not what is measured here).
 /// The last stage is the sky's Brightness; a Contrast is inserted after it to time a
 /// contrast change there too. Both should only re-compose the layers' renders; the blur,
 /// and the selection's ε, re-evaluate every node downstream and multiply the transport.
-nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs) {
+///
+/// Before each change the bench waits for the heap reserve (core/util/heap_reserve.h) to
+/// refill, as the time between a user's edits lets it; graph_update_detail records that
+/// wait, and the page faults each update took, so a run without the reserve
+/// (--no-heap-reserve) shows what it saves.
+nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs, nlohmann::json& detail) {
     using namespace envy::nodes;
     Graph graph(builtinNodeRegistry(), loadGraph(sourcePath("graphs/demo.envy")));
     graph.setParam("scene", "cache_dir", ParamValue(cacheDir));
@@ -69,21 +83,29 @@ nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs) {
     graph.connect({"bench_contrast", "layers"}, {"sky_merge", "layers"});
     Evaluator evaluator;
     evaluator.evaluate(graph.data(), "render", "image", 1);  // warm: transport, PRT, layers
-    auto timeChange = [&](const char* node, const char* param, double base, double step) {
-        std::vector<double> ms;
+    nlohmann::json out;
+    auto timeChange = [&](const char* key, const char* node, const char* param, double base, double step) {
+        std::vector<double> ms, refillMs, faults;
         for (int i = 0; i < runs; ++i) {
+            const auto w = Clock::now();
+            HeapReserve::waitIdle();
+            refillMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - w).count());
             graph.setParam(node, param, ParamValue(base + step * (i + 1)));
+            const long f0 = minorFaults();
             const auto t = Clock::now();
             evaluator.evaluate(graph.data(), "render", "image", 1);
             ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+            faults.push_back(double(minorFaults() - f0));
         }
-        return bench::median(ms);
+        out[key] = bench::median(ms);
+        detail["page_faults"][key] = bench::median(faults);
+        detail["refill_wait_ms"][key] = bench::median(refillMs);
     };
-    nlohmann::json out;
-    out["brightness"] = timeChange("sky_tint", "scale", 1.0, 0.01);
-    out["contrast"] = timeChange("bench_contrast", "alpha", 1.0, 0.01);
-    out["blur"] = timeChange("shadow_blur", "size", 0.02, 0.001);
-    out["select_eps"] = timeChange("sky_select", "eps_scale", 1.0, 0.01);
+    timeChange("brightness", "sky_tint", "scale", 1.0, 0.01);
+    timeChange("contrast", "bench_contrast", "alpha", 1.0, 0.01);
+    timeChange("blur", "shadow_blur", "size", 0.02, 0.001);
+    timeChange("select_eps", "sky_select", "eps_scale", 1.0, 0.01);
+    detail["heap_reserve_mb"] = HeapReserve::running() ? double(HeapReserve::kDefaultHeadroom >> 20) : 0.0;
     return out;
 }
 
@@ -175,22 +197,29 @@ void printSummary(const nlohmann::json& out, const std::vector<int>& errorTerms)
         std::printf("\nselection             %s ms\nedits                 %s ms", out["select_ms"].dump().c_str(),
                     out["edit_ms"].dump().c_str());
     if (out.contains("graph_update_ms")) std::printf("\ngraph updates         %s ms", out["graph_update_ms"].dump().c_str());
+    if (out.contains("graph_update_detail"))
+        std::printf("\n  page faults         %s\n  reserve refill wait %s ms (heap reserve %s MB)",
+                    out["graph_update_detail"]["page_faults"].dump().c_str(),
+                    out["graph_update_detail"]["refill_wait_ms"].dump().c_str(),
+                    out["graph_update_detail"]["heap_reserve_mb"].dump().c_str());
     std::printf("\n");
 }
 
 }  // namespace
 
 int runBench(const std::vector<std::string>& argv) {
-    Args args("bench", argv, {{"--cache", 1}, {"--only", 1}}, {"--quick", "--json"});
+    Args args("bench", argv, {{"--cache", 1}, {"--only", 1}}, {"--quick", "--json", "--no-heap-reserve"});
     if (args.helpRequested()) {
         std::puts("usage: envylight bench [--quick] [--json] [--cache DIR] [--only SECTION[,SECTION…]]\n"
                   "Measures precompute, relight (wavelet PRT and dense exact), the memory-bandwidth\n"
                   "bound, PRT error against the exact render, selection and edit times, and graph\n"
                   "updates. --quick runs tiny versions of everything (seconds; a smoke test); --json\n"
                   "prints one JSON object; --only runs some of the sections precompute, relight,\n"
-                  "error, edits, graph.");
+                  "error, edits, graph. --no-heap-reserve runs without the touched heap reserve\n"
+                  "that `render GRAPH` keeps (to see what first-touch page faults cost here).");
         return 0;
     }
+    if (!args.has("--no-heap-reserve")) HeapReserve::start();
     const bool quick = args.has("--quick"), json = args.has("--json");
     const std::set<std::string> sections = benchSections(args.get("--only", ""));
     auto want = [&](const char* section) { return sections.count(section) > 0; };
@@ -247,7 +276,13 @@ int runBench(const std::vector<std::string>& argv) {
     if (want("graph")) {
         // The layer DAG: parameter change → updated preview (needs the demo's full transport).
         if (!quick) say(json, "graph updates on %s…\n", "graphs/demo.envy");
-        out["graph_update_ms"] = quick ? nlohmann::json(nullptr) : benchGraphUpdate(cacheDir, 7);
+        if (quick) {
+            out["graph_update_ms"] = nullptr;
+        } else {
+            nlohmann::json detail;
+            out["graph_update_ms"] = benchGraphUpdate(cacheDir, 7, detail);
+            out["graph_update_detail"] = detail;
+        }
     }
 
     if (json)

@@ -21,6 +21,7 @@
 #include "app/cli/args.h"
 #include "core/edit/layers_io.h"
 #include "core/util/error.h"
+#include "core/util/heap_reserve.h"
 #include "core/util/progress.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph_file.h"
@@ -110,6 +111,7 @@ int runGraphRender(const std::vector<std::string>& argv) {
     args.requirePositional({"GRAPH"});
     const std::string path = args.positional()[0];
     GraphData g = loadGraph(path);
+    HeapReserve::start();  // frames' new results come from touched memory, refilled between them
     const FrameRange frames = args.has("--frames") ? parseFrames(args.get("--frames")) : g.frames;
 
     std::vector<std::string> targets;

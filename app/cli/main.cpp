@@ -1,7 +1,5 @@
 // envylight: the command-line front end. Thin: parses arguments, calls core/ and
 // nodes/, and turns envy::Error into "envylight: error: …" with exit status 2.
-#include <malloc.h>
-
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -10,6 +8,7 @@
 
 #include "app/cli/commands.h"
 #include "core/util/error.h"
+#include "core/util/heap_reserve.h"
 
 namespace {
 
@@ -33,10 +32,10 @@ void printUsage(FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    // Keep freed memory instead of returning it to the kernel: re-faulting fresh pages costs
-    // ~27 µs each on these VMs, which turned a 0.2 ms brightness edit into 47 ms.
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    // Keep touched memory instead of returning it to the kernel: re-faulting fresh pages costs
+    // 10–30 µs each on these VMs, which turned a 0.2 ms brightness edit into 47 ms
+    // (core/util/heap_reserve.h). `render GRAPH` and `bench` also keep a touched reserve.
+    envy::HeapReserve::configureMalloc();
     if (argc < 2) {
         printUsage(stderr);
         return 2;

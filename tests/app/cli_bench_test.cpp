@@ -45,7 +45,8 @@ TEST(CliBench, OnlyRunsTheSectionsNamed) {
     if (!std::filesystem::exists(std::filesystem::path(ENVY_SAMPLES_DIR) / "hdri" / "sunset.exr"))
         GTEST_SKIP() << "no sample data in " << ENVY_SAMPLES_DIR;
     CliSandbox box;
-    const CliRun r = box.run({"bench", "--quick", "--json", "--only", "edits", "--cache", box.file("cache")}, 300);
+    const CliRun r =
+        box.run({"bench", "--quick", "--json", "--only", "edits", "--no-heap-reserve", "--cache", box.file("cache")}, 300);
     expectSuccess(r);
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j.contains("select_ms")) << r.out;
