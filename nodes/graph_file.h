@@ -69,6 +69,11 @@ int upgradeGraphJson(nlohmann::json& doc, const std::string& source,
 /// Stage 3: every problem of a current-version document (empty if none).
 std::vector<GraphDiagnostic> validateGraphJson(const nlohmann::json& doc, const std::string& source, const NodeRegistry& reg);
 
+/// Adds the line and column to each of \p problems ("FILE: /ptr" → "FILE:LINE:COL: /ptr")
+/// whose value \p text (the file as written, which must be a current-version document, so
+/// the pointers name its own layout) holds.
+void locateDiagnostics(std::vector<GraphDiagnostic>& problems, const std::string& text, const std::string& source);
+
 /// Stage 4: the graph of a valid current-version document; relative paths stay as written
 /// and resolve against \p baseDir.
 GraphData buildGraph(const nlohmann::json& doc, const NodeRegistry& reg, const std::string& baseDir);

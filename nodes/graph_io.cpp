@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/image/atomic_write.h"
+#include "core/scene/json_check.h"
 #include "nodes/graph_file.h"
 #include "nodes/param_json.h"
 #include "nodes/paths.h"
@@ -69,11 +70,24 @@ GraphData buildGraph(const json& doc, const NodeRegistry& reg, const std::string
     return g;
 }
 
+void locateDiagnostics(std::vector<GraphDiagnostic>& problems, const std::string& text, const std::string& source) {
+    const std::string prefix = source + ": /";
+    for (GraphDiagnostic& d : problems) {
+        if (!d.where.starts_with(prefix)) continue;
+        const std::string pointer = d.where.substr(source.size() + 2);
+        if (const auto at = jsonPointerOffset(text, pointer == "/" ? "" : pointer))
+            d.where = lineColumnOf(source, text, *at) + ": " + pointer;
+    }
+}
+
 GraphData parseGraph(const std::string& text, const std::string& source, const std::string& baseDir, const NodeRegistry& reg) {
     json doc = parseGraphText(text, source);
-    upgradeGraphJson(doc, source);
+    const int version = upgradeGraphJson(doc, source);
     std::vector<GraphDiagnostic> problems = validateGraphJson(doc, source, reg);
-    if (!problems.empty()) throw GraphFileError(std::move(problems));
+    if (!problems.empty()) {
+        if (version == kGraphVersion) locateDiagnostics(problems, text, source);
+        throw GraphFileError(std::move(problems));
+    }
     return buildGraph(doc, reg, baseDir);
 }
 

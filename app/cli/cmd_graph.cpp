@@ -209,7 +209,8 @@ int runGraphInfo(const std::string& path) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     nlohmann::json doc = parseGraphText(text, path);
     const int version = upgradeGraphJson(doc, path);
-    const std::vector<GraphDiagnostic> problems = validateGraphJson(doc, path, builtinNodeRegistry());
+    std::vector<GraphDiagnostic> problems = validateGraphJson(doc, path, builtinNodeRegistry());
+    if (version == kGraphVersion) locateDiagnostics(problems, text, path);
 
     std::printf("%s: envylight graph, version %d%s\n", path.c_str(), version,
                 version == kGraphVersion ? "" : (" (read as version " + std::to_string(kGraphVersion) + ")").c_str());

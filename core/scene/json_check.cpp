@@ -104,13 +104,19 @@ std::string range(double lo, double hi) {
 }
 }  // namespace
 
-void JsonField::fail(const std::string& what) const { throw Error(file_ + ": " + pointer(), what); }
-
-JsonField JsonField::operator[](const char* key) const {
-    return JsonField(v_.at(key), file_, ptr_ + "/" + escapePointer(key));
+void JsonField::fail(const std::string& what) const {
+    if (text_)
+        if (const auto at = jsonPointerOffset(*text_, ptr_)) throw Error(lineColumnOf(file_, *text_, *at) + ": " + pointer(), what);
+    throw Error(file_ + ": " + pointer(), what);
 }
 
-JsonField JsonField::at(size_t i) const { return JsonField(v_.at(i), file_, ptr_ + "/" + std::to_string(i)); }
+JsonField JsonField::operator[](const char* key) const {
+    return JsonField(v_.at(key), file_, ptr_ + "/" + escapePointer(key), text_);
+}
+
+JsonField JsonField::at(size_t i) const {
+    return JsonField(v_.at(i), file_, ptr_ + "/" + std::to_string(i), text_);
+}
 
 void JsonField::requireObject(std::span<const std::string_view> allowed) const {
     if (!v_.is_object()) fail("expected an object, found " + describeJson(v_));
@@ -119,7 +125,7 @@ void JsonField::requireObject(std::span<const std::string_view> allowed) const {
         if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
         std::string what = "unknown key";
         if (auto hint = closestMatch(key, allowed)) what += " (did you mean '" + *hint + "'?)";
-        JsonField(it.value(), file_, ptr_ + "/" + escapePointer(key)).fail(what);
+        JsonField(it.value(), file_, ptr_ + "/" + escapePointer(key), text_).fail(what);
     }
 }
 

@@ -3,6 +3,7 @@
 /// as "FILE: /json/pointer: what" (unknown keys with a did-you-mean, wrong types, values
 /// out of range). Used by the scene loader; independent of the scene format.
 #include <initializer_list>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -26,18 +27,28 @@ inline std::optional<std::string> closestMatch(std::string_view word,
 /// "file:line:col" of byte offset \p byte (0-based) in \p text; lines and columns 1-based.
 std::string lineColumnOf(const std::string& file, const std::string& text, size_t byte);
 
-/// A JSON value together with where it is: the file and its JSON pointer ("" = root).
+/// Byte offset in \p text (a JSON document that parses) where the value that \p pointer
+/// names starts; nullopt if the document has no such value.
+std::optional<size_t> jsonPointerOffset(std::string_view text, std::string_view pointer);
+
+/// A JSON value together with where it is: the file and its JSON pointer ("" = root), and,
+/// when the document's text is known, the line and column its failures report.
 class JsonField {
 public:
     JsonField(const nlohmann::json& value, std::string file, std::string pointer = "")
         : v_(value), file_(std::move(file)), ptr_(std::move(pointer)) {}
+    /// A field of a document parsed from \p text, which must be the text \p value came
+    /// from (not, say, an upgraded copy): failures say "FILE:LINE:COL: POINTER".
+    JsonField(const nlohmann::json& value, std::string file, std::shared_ptr<const std::string> text)
+        : v_(value), file_(std::move(file)), text_(std::move(text)) {}
 
     const nlohmann::json& value() const { return v_; }
     const std::string& file() const { return file_; }
     /// The JSON pointer, "/" for the root.
     std::string pointer() const { return ptr_.empty() ? "/" : ptr_; }
 
-    /// Throws envy::Error("FILE: POINTER", what).
+    /// Throws envy::Error("FILE: POINTER", what), or "FILE:LINE:COL: POINTER" when the text
+    /// is known.
     [[noreturn]] void fail(const std::string& what) const;
 
     bool has(const char* key) const { return v_.contains(key); }
@@ -79,9 +90,14 @@ public:
     std::string requiredString(const char* key) const;
 
 private:
+    JsonField(const nlohmann::json& value, std::string file, std::string pointer,
+              std::shared_ptr<const std::string> text)
+        : v_(value), file_(std::move(file)), ptr_(std::move(pointer)), text_(std::move(text)) {}
+
     const nlohmann::json& v_;
     std::string file_;
     std::string ptr_;
+    std::shared_ptr<const std::string> text_;  // the document's text, if known
 };
 
 /// A number as people write it: "1.5", "1e-06", "300" (six significant digits).

@@ -327,10 +327,13 @@ std::shared_ptr<const SceneDescription> build(const JsonField& root, const std::
 
 std::shared_ptr<const SceneDescription> loadSceneDescription(const std::string& path) {
     std::vector<FileStamp> inputs{FileStamp::of(path)};
-    const std::string text = readText(path);
-    json doc = parse(path, text);
-    const int version = checkFormatAndVersion(JsonField(doc, path));
+    const auto text = std::make_shared<const std::string>(readText(path));
+    json doc = parse(path, *text);
+    const int version = checkFormatAndVersion(JsonField(doc, path, text));
     doc = upgrade(std::move(doc), version, path);
+    // Line and column only where the checked document is the file's own text: an upgraded
+    // document's pointers name the new layout, not the old file's.
+    if (version == kSceneFormatVersion) return build(JsonField(doc, path, text), path, version, std::move(inputs));
     return build(JsonField(doc, path), path, version, std::move(inputs));
 }
 

@@ -157,7 +157,7 @@ TEST(CliAnimation, FrameOptionErrors) {
         ballScene(
             R"("keyframes": [ { "frame": 2, "translate": [0, 0.5, 0] }, { "frame": 1, "translate": [0, 1, 0] } ])"));
     expectUserError(box.run({"precompute", box.file("bad.scene.json")}),
-                    {"bad.scene.json: /objects/0/transform/keyframes/1/frame:", "increasing frame order"});
+                    {"bad.scene.json:4:160: /objects/0/transform/keyframes/1/frame:", "increasing frame order"});
 }
 
 }  // namespace

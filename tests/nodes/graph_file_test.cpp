@@ -2,8 +2,11 @@
 // deterministic, byte-identical saves; atomic writes; paths relative to the file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <set>
 
 #include "nodes/graph_file.h"
 #include "nodes/paths.h"
@@ -46,13 +49,20 @@ GraphData parse(const std::string& text, const std::string& base = "/graphs") {
     return parseGraph(text, "g.envy", base, testRegistry());
 }
 
-/// The diagnostics of \p text, as "where: what" lines.
+/// \p message less the line and column of each located value ("g.envy:7:9: /a" →
+/// "g.envy: /a"); GraphValidation.ProblemsSayLineAndColumn checks those.
+std::string unlocated(const std::string& message) {
+    static const std::regex located(R"(g\.envy:[0-9]+:[0-9]+: /)");
+    return std::regex_replace(message, located, "g.envy: /");
+}
+
+/// The diagnostics of \p text, as "where: what" lines, unlocated.
 std::vector<std::string> problems(const std::string& text) {
     try {
         parse(text);
     } catch (const GraphFileError& e) {
         std::vector<std::string> out;
-        for (const GraphDiagnostic& d : e.diagnostics()) out.push_back(d.where + ": " + d.what);
+        for (const GraphDiagnostic& d : e.diagnostics()) out.push_back(unlocated(d.where) + ": " + d.what);
         return out;
     } catch (const Error& e) {
         return {e.what()};
@@ -162,6 +172,31 @@ TEST(GraphValidation, UnknownNodeType) {
               "g.envy: /nodes/2/type: node 'sum': unknown node type 'test.Ad' (did you mean 'test.Add'?)");
 }
 
+TEST(GraphValidation, ProblemsSayLineAndColumn) {
+    // Two problems in kFull (whose first line is a comment): each is located at its value,
+    // counted here from the text independently of the loader.
+    std::string text = kFull;
+    text.replace(text.find("\"test.Add\""), 10, "\"test.Ad\"");
+    text.replace(text.find("\"res\": 3"), 8, "\"res\": 3.5");
+    auto where = [&](const std::string& needle, size_t skip) {
+        const size_t at = text.find(needle) + skip;
+        const size_t line = 1 + size_t(std::count(text.begin(), text.begin() + long(at), '\n'));
+        const size_t col = at - text.rfind('\n', at);
+        return "g.envy:" + std::to_string(line) + ":" + std::to_string(col);
+    };
+    try {
+        parse(text);
+        FAIL() << "no problems";
+    } catch (const GraphFileError& e) {
+        ASSERT_EQ(e.diagnostics().size(), 2u) << e.what();
+        std::set<std::string> got;
+        for (const GraphDiagnostic& d : e.diagnostics()) got.insert(d.where);
+        EXPECT_EQ(got, (std::set<std::string>{where("\"test.Ad\"", 0) + ": /nodes/2/type",
+                                              where("\"res\": 3.5", 7) + ": /nodes/0/params/res"}))
+            << e.what();
+    }
+}
+
 TEST(GraphValidation, UnknownParameterWithDidYouMean) {
     EXPECT_EQ(problemOf("\"gain\": 0.1", "\"gian\": 0.1"),
               "g.envy: /nodes/2/params/gian: node 'sum': unknown parameter 'gian' of test.Add (did you mean 'gain'?)");
@@ -254,8 +289,8 @@ TEST(GraphValidation, EveryProblemIsReportedAtOnce) {
     try {
         parse(text);
     } catch (const GraphFileError& e) {
-        EXPECT_EQ(e.where(), "g.envy: /nodes/0/params/res");
-        EXPECT_EQ(std::string(e.what()), p[0] + "\n" + p[1] + "\n" + p[2]);
+        EXPECT_EQ(unlocated(e.where()), "g.envy: /nodes/0/params/res");
+        EXPECT_EQ(unlocated(e.what()), p[0] + "\n" + p[1] + "\n" + p[2]);
     }
 }
 

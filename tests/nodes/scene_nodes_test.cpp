@@ -2,6 +2,8 @@
 // a tiny scene: a sphere over a plane, 24² pixels, a 6·4² light, under a map with a sun.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 
@@ -309,7 +311,11 @@ TEST_F(SceneGraph, StrokesAreCheckedWhenTheFileLoads) {
         parseGraph(text, "g.envy", dir_.string());
         FAIL();
     } catch (const GraphFileError& e) {
-        EXPECT_EQ(e.where(), "g.envy: /nodes/2/params/strokes");
+        // Located at the parameter's value: its line and column, then its JSON path.
+        const size_t value = text.find("\"strokes\":") + 11;
+        const size_t line = 1 + size_t(std::count(text.begin(), text.begin() + long(value), '\n'));
+        const size_t col = value - text.rfind('\n', value);
+        EXPECT_EQ(e.where(), "g.envy:" + std::to_string(line) + ":" + std::to_string(col) + ": /nodes/2/params/strokes");
         EXPECT_NE(e.what_only().find("node 'sel': parameter 'strokes':"), std::string::npos) << e.what();
         EXPECT_NE(e.what_only().find("inn"), std::string::npos) << e.what();
     }

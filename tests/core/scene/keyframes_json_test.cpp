@@ -33,7 +33,7 @@ std::string loadError(const TempDir& dir, const std::string& text) {
     const std::string path = dir.write("s.scene.json", text);
     std::string m = test::errorOf(dir, [&] { loadScene(path); });
     for (size_t p; (p = m.find("D/s.scene.json")) != std::string::npos;) m.replace(p, 14, "S");
-    return m;
+    return test::withoutLineColumn(m);
 }
 
 TEST(SceneKeyframes, OrderAndFrameErrors) {

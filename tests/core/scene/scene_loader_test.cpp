@@ -1,5 +1,6 @@
 // Scene files: a full load, fit/transform placement, every kind of error, and the
 // scenes shipped in graphs/scenes/.
+#include "core/scene/json_check.h"
 #include "core/scene/scene_loader.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ std::string loadError(const TempDir& dir, const std::string& text, const std::st
         for (size_t p; (p = m.find(path)) != std::string::npos;) m.replace(p, path.size(), "S");
         const std::string d = dir.path().string();
         for (size_t p; (p = m.find(d)) != std::string::npos;) m.replace(p, d.size(), "D");
-        return m;
+        return test::withoutLineColumn(m);
     }
     return "no error";
 }
@@ -145,6 +146,49 @@ TEST(SceneLoader, FitThenScaleRotateTranslate) {
     expectVec(c.hi, Vec3(0.75f, 0.375f, 1.5f));
     // Smooth normals come out unit and (for a box, at corners) diagonal-ish.
     for (const Vec3& n : t.normals) EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+}
+
+TEST(JsonPointerOffset, FindsEachValueWhereItStarts) {
+    const std::string text = "{ \"a\": [1, {\"b/c\": \"x]}\", \"d~e\": [ [], {\"f\": true} ]}],\n"
+                             "  \"g\\u0068\": -2.5e3 }";
+    auto at = [&](const char* pointer) -> std::string {
+        const auto o = jsonPointerOffset(text, pointer);
+        return o ? text.substr(*o, 6) : std::string("none");
+    };
+    EXPECT_EQ(at(""), "{ \"a\":");
+    EXPECT_EQ(at("/a"), "[1, {\"");
+    EXPECT_EQ(at("/a/0"), "1, {\"b");
+    EXPECT_EQ(at("/a/1/b~1c"), "\"x]}\",");      // a string holding brackets is skipped whole
+    EXPECT_EQ(at("/a/1/d~0e/1/f"), "true} ");      // "~0" is "~", "~1" is "/"
+    EXPECT_EQ(at("/gh"), "-2.5e3");                // keys compare decoded (\u0068 is "h")
+    for (const char* absent : {"/b", "/a/2", "/a/x", "/a/0/q", "/a/1/b~1c/0"}) EXPECT_EQ(at(absent), "none") << absent;
+    // Comments (graph files allow them) are skipped, brackets and quotes in them too.
+    const std::string commented = "{ // a [ \"\n \"p\": /* ] { */ [0, /* x */ 7], \"q\": 2// end\n }";
+    const auto p1 = jsonPointerOffset(commented, "/p/1");
+    ASSERT_TRUE(p1.has_value());
+    EXPECT_EQ(commented.substr(*p1, 2), "7]");
+    const auto q = jsonPointerOffset(commented, "/q");
+    ASSERT_TRUE(q.has_value());
+    EXPECT_EQ(commented.substr(*q, 2), "2/");
+}
+
+TEST(SceneLoader, SemanticErrorsSayLineAndColumn) {
+    TempDir dir;
+    // The bad value, the ball's radius, is on line 5 at column 56.
+    const std::string path = dir.write("s.scene.json", R"({ "format": "envylight-scene", "version": 2,
+  "camera": { "eye": [0, 1, 4], "target": [0, 0.5, 0], "width": 16, "height": 12 },
+  "objects": [
+    { "name": "ground", "primitive": "plane", "size": 4 },
+    { "name": "ball", "primitive": "sphere", "radius": -1 } ] })");
+    std::string m = test::errorOf(dir, [&] { loadScene(path); });
+    EXPECT_EQ(m.substr(0, m.find(": ", m.find("/objects"))), "D/s.scene.json:5:56: /objects/1/radius") << m;
+    // A version-1 file is upgraded before it is checked; its pointers name the upgraded
+    // document, so it is located by pointer only.
+    const std::string v1 = dir.write("v1.scene.json", R"({ "format": "envylight-scene", "version": 1,
+  "camera": { "eye": [0, 1, 4], "target": [0, 0.5, 0], "width": 16, "height": 12 },
+  "objects": [ { "name": "ball", "primitive": "sphere", "radius": -1 } ] })");
+    m = test::errorOf(dir, [&] { loadScene(v1); });
+    EXPECT_NE(m.find("D/v1.scene.json: /objects/0/radius"), std::string::npos) << m;
 }
 
 TEST(SceneLoader, FileAndSyntaxErrors) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 
 namespace envy::test {
@@ -51,6 +52,14 @@ std::string errorOf(const TempDir& dir, F&& load) {
         return m;
     }
     return "no error";
+}
+
+/// \p message with the line and column of a located JSON value dropped ("S:4:97: /a/b: …" →
+/// "S: /a/b: …"), for expectations about the pointer and text alone; syntax errors'
+/// "S:1:5: malformed …" keep theirs. SceneLoader.SemanticErrorsSayLineAndColumn checks them.
+inline std::string withoutLineColumn(const std::string& message) {
+    static const std::regex located(R"(:[0-9]+:[0-9]+: /)");
+    return std::regex_replace(message, located, ": /");
 }
 
 /// Path of a sample mesh, or "" when the sample data is not installed.
