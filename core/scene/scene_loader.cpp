@@ -4,6 +4,7 @@
 #include "core/scene/scene_loader.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -323,9 +324,14 @@ std::shared_ptr<const SceneDescription> build(const JsonField& root, const std::
                                                     std::move(built), std::move(inputs));
 }
 
+std::atomic<size_t> descriptionReads{0};
+
 }  // namespace
 
+size_t sceneDescriptionReads() { return descriptionReads.load(); }
+
 std::shared_ptr<const SceneDescription> loadSceneDescription(const std::string& path) {
+    ++descriptionReads;
     std::vector<FileStamp> inputs{FileStamp::of(path)};
     const auto text = std::make_shared<const std::string>(readText(path));
     json doc = parse(path, *text);

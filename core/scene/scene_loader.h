@@ -21,6 +21,10 @@ constexpr int kDefaultSceneFrame = 1;
 /// wrong types, missing meshes, unsorted keyframes, unsupported versions.
 std::shared_ptr<const SceneDescription> loadSceneDescription(const std::string& path);
 
+/// How many times loadSceneDescription() has been called in this process, failed calls
+/// included (for tests and statistics: a read is the costly part of loading a scene).
+size_t sceneDescriptionReads();
+
 /// The scene of file \p path at \p frame (values hold before the first keyframe and after the
 /// last). Throws as loadSceneDescription() does. Rendering several frames of one file is
 /// cheaper through loadSceneDescription().

@@ -9,12 +9,14 @@
 // own parameters are animated; an animated file gives each frame of its key range its own
 // scene. What is expensive is shared, not re-done:
 //  - the file is parsed and its meshes read once (a SceneDescription, held by every scene made
-//    from it, found again by path and file stamp), and each frame only evaluates the curves and
-//    flattens the objects (milliseconds);
+//    from it, found again by path and file stamp; the read that finds the frame key serves the
+//    evaluation too), and each frame only evaluates the curves and flattens the objects
+//    (milliseconds);
 //  - the transport store is keyed by Scene::contentHash(), so frames that look the same share
 //    one store: one transport, one ray tracer, one compressed transport.
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <tuple>
@@ -42,6 +44,54 @@ void declare(NodeDeclBuilder& b) {
         .describe("folder of transport caches; empty: $ENVY_CACHE_DIR or ~/.cache/envylight");
 }
 
+/// The last description read of each scene file, shared by the frame key and the evaluation.
+/// A scene's first evaluation computes its frame key (factsOf, which must parse the file to
+/// learn its key range and meshes) and then evaluates it (description): one read serves both.
+/// One slot per path, served while the scene file and its meshes are as they were when read.
+/// The frame key's read is held (parked) until an evaluation takes it — a key asked for and
+/// never evaluated keeps at most one description per path — after that only weakly, so the
+/// meshes live no longer than the scenes made from them.
+class RecentReads {
+public:
+    enum class For { Key, Evaluation };
+
+    std::shared_ptr<const SceneDescription> read(const std::string& file, For purpose) {
+        Slot& slot = slotOf(file);
+        // Per path, so that a read waits only for another read of the same file.
+        std::lock_guard lock(slot.mu);
+        auto d = slot.live.lock();
+        if (!d || d->filesChanged()) {
+            slot.parked.reset();
+            d = loadSceneDescription(file);  // throws: nothing is remembered
+            slot.live = d;
+            if (purpose == For::Key) slot.parked = d;
+        } else if (purpose == For::Evaluation) {
+            slot.parked.reset();  // the evaluation's scenes hold it from now on
+        }
+        return d;
+    }
+
+private:
+    struct Slot {
+        std::mutex mu;
+        std::weak_ptr<const SceneDescription> live;
+        std::shared_ptr<const SceneDescription> parked;
+    };
+    Slot& slotOf(const std::string& file) {
+        std::lock_guard lock(mu_);
+        auto& slot = slots_[file];
+        if (!slot) slot = std::make_unique<Slot>();
+        return *slot;  // slots are never removed, so the reference stays valid
+    }
+    std::mutex mu_;
+    std::map<std::string, std::unique_ptr<Slot>> slots_;
+};
+
+RecentReads& recentReads() {
+    static RecentReads reads;
+    return reads;
+}
+
 /// The file's description, read once and shared by every frame evaluated while a scene made
 /// from it is alive (the evaluator's store is weak; each scene holds its description). A new
 /// stamp of the scene file, or a mesh changed on disk, reads the file again.
@@ -49,7 +99,7 @@ std::shared_ptr<const SceneDescription> description(SharedResources& resources, 
     const FileStamp stamp = FileStamp::of(file);
     Hasher h;
     h.str("envy.Scene/description").str(file).pod(stamp.size).pod(stamp.modified);
-    auto read = [&] { return loadSceneDescription(file); };
+    auto read = [&] { return recentReads().read(file, RecentReads::For::Evaluation); };
     auto d = resources.acquire<SceneDescription>(h.digest(), read);
     if (d->filesChanged()) {
         // A mesh changed since (the scene file did not: it is in the key). Key the new read by
@@ -64,7 +114,8 @@ std::shared_ptr<const SceneDescription> description(SharedResources& resources, 
 }
 
 /// What the cache key needs of a scene file, read once per file stamp for the process (a
-/// few integers and names, where holding the description itself would keep its meshes).
+/// few integers and names, where holding the description itself would keep its meshes; the
+/// read is handed on to the evaluation that follows, see RecentReads).
 struct FileFacts {
     std::optional<KeyRange> keys;     ///< the key range; none for a static file
     std::vector<std::string> meshes;  ///< the files it reads besides itself
@@ -80,7 +131,7 @@ std::shared_ptr<const FileFacts> factsOf(const std::string& file) {
     if (auto it = facts.find(key); it != facts.end()) return it->second;
     std::shared_ptr<const FileFacts> f;
     try {
-        auto d = loadSceneDescription(file);
+        auto d = recentReads().read(file, RecentReads::For::Key);
         auto made = std::make_shared<FileFacts>();
         made->keys = d->keyRange();
         for (const FileStamp& input : d->inputs())

@@ -1,6 +1,7 @@
 // envy.Scene over frames: an animated scene file gives each frame its own scene and transport,
 // a static one the same scene and one shared transport at every frame; the file is read once
-// for all frames, again when it (or a mesh) changes; the shipped animated sample renders
+// for all frames, again when it (or a mesh) changes — once, the frame key's read serving the
+// evaluation; the shipped animated sample renders
 // differently at two frames.
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 
 #include "core/envmap/envmap_io.h"
 #include "core/scene/scene_description.h"
+#include "core/scene/scene_loader.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph_file.h"
 
@@ -174,6 +176,37 @@ TEST_F(SceneAnimation, AnEditedSceneOrMeshFileIsReadAgain) {
     EXPECT_EQ(s2->scene().bounds().hi, Vec3(2.5f, 2.5f, 2.5f));
     EXPECT_NE(s1->scene().description, s2->scene().description);
     EXPECT_EQ(scene(*g, 3)->scene().description, s2->scene().description) << "and share the new read";
+}
+
+TEST_F(SceneAnimation, TheFrameKeysReadOfTheFileServesTheEvaluation) {
+    // A mesh, so that a read reads two files.
+    write("tet.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+    const std::string scene0 = R"({ "format": "envylight-scene", "version": 2,
+      "camera": {"eye": [0, 1, 5], "target": [0, 0, 0], "width": 8, "height": 8},
+      "objects": [{"name": "tet", "mesh": "tet.off"}], "transport": {"light_face_res": 2, "samples_per_pixel": 1}})";
+    write("mesh.scene.json", scene0);
+    auto g = graph("mesh.scene.json");
+    const size_t before = sceneDescriptionReads();
+    // The first evaluation computes the frame key (which parses the file for its key range and
+    // meshes) and then the scene: one read for both.
+    auto s1 = scene(*g, 1);
+    EXPECT_EQ(s1->scene().bounds().hi, Vec3(1, 1, 1));
+    EXPECT_EQ(sceneDescriptionReads() - before, 1u);
+    scene(*g, 2);
+    EXPECT_EQ(sceneDescriptionReads() - before, 1u) << "a static file's other frames read nothing";
+    // An edited scene file (another size on disk, so another stamp): read once more, not twice.
+    std::string wider = scene0;
+    const std::string narrow = R"("width": 8)";
+    wider.replace(wider.find(narrow), narrow.size(), R"("width": 10)");
+    write("mesh.scene.json", wider);
+    auto s3 = scene(*g, 3);
+    EXPECT_EQ(s3->scene().camera.width, 10);
+    EXPECT_EQ(sceneDescriptionReads() - before, 2u);
+    // An edited mesh: the frame key has nothing new to read; the evaluation reads once.
+    write("tet.off", "OFF\n4 4 0\n0 0 0\n2.5 0 0\n0 2.5 0\n0 0 2.5\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+    auto s4 = scene(*g, 4);
+    EXPECT_EQ(s4->scene().bounds().hi, Vec3(2.5f, 2.5f, 2.5f));
+    EXPECT_EQ(sceneDescriptionReads() - before, 3u);
 }
 
 TEST_F(SceneAnimation, TheShippedAnimatedSampleRendersDifferentlyAtTwoFrames) {
