@@ -11,25 +11,12 @@
 namespace envy {
 namespace {
 
-using test::dab;
+constexpr int kImage = test::SphereHighlight::kImage, kEdit = test::SphereHighlight::kEdit;
 
-constexpr int kImage = 32, kLight = 8, kEdit = 16;
-
-struct Fixture {
-    Vec3 sun = glm::normalize(Vec3(0.3f, 0.4f, 1.0f));
-    std::unique_ptr<InMemoryTransport> t;
-    CubeMap env;
-    StrokeSet strokes;
-    Selection sel;
+/// The toy sphere's highlight selection and the pixels of its strokes.
+struct Fixture : test::SphereHighlight {
     std::vector<uint32_t> inPx, outPx;
     Fixture() {
-        t = test::sphereScene(kImage, kLight, test::ToyMaterial{0.3f, 0.6f, 60.0f});
-        env = test::sunMap(kEdit, sun, 8.0f, Rgb(200, 180, 150), Rgb(0.5f, 0.6f, 0.8f));
-        strokes.in = {dab(test::spherePixelOf(glm::normalize(sun + Vec3(0, 0, 1)), kImage), 1.5f)};
-        strokes.out = {dab(test::spherePixelOf(glm::normalize(Vec3(-0.5f, -0.3f, 0.8f)), kImage), 2.5f)};
-        SelectOptions o;
-        o.meanAlbedo = 0.9f;
-        sel = selectFeature(env, *t, strokes, o);
         inPx = rasterizeGroup(strokes, "in", kImage, kImage);
         outPx = rasterizeGroup(strokes, "out", kImage, kImage);
     }

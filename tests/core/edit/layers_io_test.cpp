@@ -25,31 +25,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using test::dab;
 
-constexpr int kImage = 32, kLight = 8, kEdit = 16;
+constexpr int kLight = test::SphereHighlight::kLight, kEdit = test::SphereHighlight::kEdit;
 
-/// A highlight selection on the toy sphere (as edits_test.cpp), and a scratch folder.
-struct Fixture {
-    Vec3 sun = glm::normalize(Vec3(0.3f, 0.4f, 1.0f));
-    std::unique_ptr<InMemoryTransport> t;
-    CubeMap env;
-    StrokeSet strokes;
-    Selection sel;
+/// The toy sphere's highlight selection (in luminance, from "strokes.json"), and a scratch
+/// folder.
+struct Fixture : test::SphereHighlight {
     test::TempDir dir;
     std::string base;
-    Fixture() {
-        t = test::sphereScene(kImage, kLight, test::ToyMaterial{0.3f, 0.6f, 60.0f});
-        env = test::sunMap(kEdit, sun, 8.0f, Rgb(200, 180, 150), Rgb(0.5f, 0.6f, 0.8f));
-        strokes.in = {dab(test::spherePixelOf(glm::normalize(sun + Vec3(0, 0, 1)), kImage), 1.5f)};
-        strokes.out = {dab(test::spherePixelOf(glm::normalize(Vec3(-0.5f, -0.3f, 0.8f)), kImage), 2.5f)};
-        strokes.source = "strokes.json";
-        SelectOptions o;
-        o.meanAlbedo = 0.9f;
-        o.channels = ChannelMode::Luminance;
-        sel = selectFeature(env, *t, strokes, o);
-        base = dir.file("set");
-    }
+    Fixture() : SphereHighlight(ChannelMode::Luminance, "strokes.json") { base = dir.file("set"); }
     std::string sidecar() const { return base + ".layers.json"; }
     std::vector<std::string> write(EnvmapLayout layout, bool withMask = true, int height = 0) {
         LayersWriteOptions o;

@@ -2,12 +2,15 @@
 // Synthetic transport for the edit tests: tiny "scenes" whose rows are analytic lobes
 // (diffuse cosine lobes, Phong lobes around the mirror direction, zeroed shadow regions),
 // integrated over light texels by sub-cell quadrature, in an InMemoryTransport. Also
-// env maps with a small sun, and the exact render B = Σ_j T_j L_j.
+// env maps with a small sun, the exact render B = Σ_j T_j L_j, and the highlight selection
+// on the toy sphere that several edit tests start from.
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "core/edit/cube_topology.h"
+#include "core/edit/selection.h"
 #include "core/edit/strokes.h"
 #include "core/envmap/convert.h"
 #include "core/envmap/cubemap.h"
@@ -152,5 +155,30 @@ inline Rgb meanOver(const ImageRgb& img, std::span<const uint32_t> pixels) {
 
 /// A stroke: one dab (or a polyline) with a radius.
 inline Stroke dab(Vec2 at, float radius) { return Stroke{{at}, radius}; }
+
+/// The highlight the edit tests select: a glossy sphere (kd 0.3, ks 0.6, exponent 60; 32²
+/// pixels, a 6·8² light) under a 16² map with an 8° sun, the in stroke on the sun's
+/// highlight, the out stroke on the sphere's dimmer side, selected with ρ̄ = 0.9.
+struct SphereHighlight {
+    static constexpr int kImage = 32, kLight = 8, kEdit = 16;
+    Vec3 sun = glm::normalize(Vec3(0.3f, 0.4f, 1.0f));
+    std::unique_ptr<InMemoryTransport> t;
+    CubeMap env;
+    StrokeSet strokes;
+    Selection sel;
+    /// Selected in \p channels; \p strokeSource is the strokes' StrokeSet::source (what a
+    /// layer set's context records).
+    explicit SphereHighlight(ChannelMode channels = ChannelMode::Rgb, std::string strokeSource = {}) {
+        t = sphereScene(kImage, kLight, ToyMaterial{0.3f, 0.6f, 60.0f});
+        env = sunMap(kEdit, sun, 8.0f, Rgb(200, 180, 150), Rgb(0.5f, 0.6f, 0.8f));
+        strokes.in = {dab(spherePixelOf(glm::normalize(sun + Vec3(0, 0, 1)), kImage), 1.5f)};
+        strokes.out = {dab(spherePixelOf(glm::normalize(Vec3(-0.5f, -0.3f, 0.8f)), kImage), 2.5f)};
+        strokes.source = std::move(strokeSource);
+        SelectOptions o;
+        o.meanAlbedo = 0.9f;
+        o.channels = channels;
+        sel = selectFeature(env, *t, strokes, o);
+    }
+};
 
 }  // namespace envy::test
