@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -397,6 +398,32 @@ std::shared_ptr<const SelectionContext> readContext(const JsonField& c, const st
     return ctx;
 }
 
+/// The files of the set a previous write left at \p names that this write does not write
+/// (\p written): those the old sidecar names that are also among the set's own names
+/// (B.mask.exr, …). Only an envylight-layers sidecar counts, and a file it names elsewhere
+/// (a sidecar edited by hand to point at another folder) is never among them: a write
+/// removes only what an earlier write in the same place wrote.
+std::vector<std::string> staleFiles(const LayersFiles& names, const std::vector<std::string>& written) {
+    std::vector<std::string> stale;
+    {
+        std::ifstream in(names.sidecar, std::ios::binary);
+        if (!in) return stale;  // no previous set
+        const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+        if (!doc.is_object() || doc.value("format", json()) != kLayersFormat) return stale;
+    }
+    const auto normal = [](const std::string& p) { return fs::path(p).lexically_normal().string(); };
+    const std::string own[] = {names.foreground, names.background, names.mask, names.transportIn,
+                               names.transportOut};
+    for (const std::string& old : layersReferencedFiles(names.sidecar)) {
+        const auto same = [&](const std::string& f) { return normal(f) == old; };
+        if (std::any_of(std::begin(own), std::end(own), same) &&
+            std::none_of(written.begin(), written.end(), same) &&
+            std::none_of(stale.begin(), stale.end(), [&](const std::string& f) { return f == old; }))
+            stale.push_back(old);
+    }
+    return stale;
+}
+
 }  // namespace
 
 LayersFiles layersFiles(const std::string& base) {
@@ -478,8 +505,18 @@ std::vector<std::string> writeLayers(const std::string& base, const CubeMap& fg,
         if (!out) throw Error(names.sidecar, std::string("cannot write (") + std::strerror(errno) + ")");
     }
     written.push_back(names.sidecar);
+    // Found before the old sidecar is replaced; removed after, so that a reader never finds
+    // a sidecar naming a file that is gone.
+    const std::vector<std::string> stale = staleFiles(names, written);
     // Data files first, the sidecar last: a reader that sees the new sidecar sees new data.
     pending.commit();
+    for (const std::string& f : stale) {
+        std::error_code ec;
+        if (fs::is_directory(fs::symlink_status(f, ec))) continue;  // not a file a write made
+        if (!fs::remove(f, ec) && ec)
+            throw Error(f, "cannot remove this file of the previous set (" + ec.message() +
+                               "); the new set, which does not write it, is in place");
+    }
     return written;
 }
 

@@ -55,10 +55,14 @@ struct LayersWriteOptions {
 /// when \p context is not null, and the sidecar. Every file is first written to a temporary
 /// beside its target; only when all of them were written are they renamed into place, data
 /// files first and the sidecar last, so a failure leaves the previous set as it was.
-/// Parent folders are not created. Returns the files written, the sidecar last.
+/// Then the files of the previous set at \p base that this one does not write (a mask, when
+/// this set has none) are removed: only files the old sidecar names, and only the set's own
+/// names (B.mask.exr, …). Parent folders are not created. Returns the files written, the
+/// sidecar last.
 ///
 /// \throws envy::Error naming the file for a write that fails, and at \p base when the maps
-///   differ in resolution, the layout is None, or a value is not finite.
+///   differ in resolution, the layout is None, or a value is not finite; naming the file for
+///   a stale file that cannot be removed (the new set is in place by then).
 std::vector<std::string> writeLayers(const std::string& base, const CubeMap& foreground,
                                      const CubeMap& background, const SelectionContext* context,
                                      const CubeMap* mask, const LayersWriteOptions& options = {});

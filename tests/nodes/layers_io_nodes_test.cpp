@@ -1,6 +1,7 @@
 // envy.WriteLayers and envy.ReadLayers (§6's integrated workflow) in graphs on a tiny scene:
-// Select → WriteLayers, then ReadLayers → Merge → Write and ReadLayers → Contrast, and the
-// cache noticing a layer file edited outside the graph.
+// Select → WriteLayers, then ReadLayers → Merge → Write and ReadLayers → Contrast, the cache
+// noticing a layer file edited outside the graph, and a rewrite removing a mask it no longer
+// writes.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -141,6 +142,17 @@ TEST_F(LayersIoGraph, SelectWriteLayersThenReadLayersMergeWrite) {
     ev_.evaluateNode(graph_->data(), "wl", 2, opts_);
     EXPECT_TRUE(fs::exists(dir_ / "layers" / "shot.0002.layers.json"));
     EXPECT_TRUE(sameBits(layers("rl", 2)->foreground(), sel->foreground()));
+}
+
+TEST_F(LayersIoGraph, WritingWithoutTheMaskRemovesTheOneWrittenBefore) {
+    ev_.evaluateNode(graph_->data(), "wl", 1, opts_);
+    ASSERT_TRUE(fs::exists(dir_ / "layers" / "shot.0001.mask.exr"));
+    ASSERT_TRUE(layers("rl")->selectionMask());
+    graph_->setParam("wl", "mask", ParamValue(false));
+    ev_.evaluateNode(graph_->data(), "wl", 1, opts_);
+    EXPECT_FALSE(fs::exists(dir_ / "layers" / "shot.0001.mask.exr"));
+    EXPECT_TRUE(fs::exists(dir_ / "layers" / "shot.0001.t_in.exr"));
+    EXPECT_FALSE(layers("rl")->selectionMask());
 }
 
 TEST_F(LayersIoGraph, ContrastAfterReadLayersIsContrastAfterSelect) {

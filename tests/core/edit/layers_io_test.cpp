@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -239,6 +240,48 @@ TEST(LayersIo, LayersWithoutContextOrMaskWriteOnlyTheMaps) {
     EXPECT_TRUE(r.mask.empty());
     EXPECT_TRUE(sameBits(r.layers.foreground, f.sel.layers.foreground));
     EXPECT_THROW(adjustContrast(r.layers, Rgb(2)), Error);  // contrast needs the context
+}
+
+TEST(LayersIo, AWriteRemovesTheFilesOfThePreviousSetThatItDoesNotWrite) {
+    Fixture f;
+    const LayersFiles names = layersFiles(f.base);
+    const auto listed = [&] {
+        std::vector<std::string> l = f.dir.list();
+        std::sort(l.begin(), l.end());
+        return l;
+    };
+    f.write(EnvmapLayout::Cube);
+    ASSERT_TRUE(fs::exists(names.mask));
+    // Not named by any sidecar, though named like the set: never touched.
+    std::ofstream(f.dir.file("set.notes.txt")) << "mine";
+
+    // Without the mask: the old one goes (a reader finding it would take it for this set's).
+    f.write(EnvmapLayout::Cube, /*withMask=*/false);
+    EXPECT_FALSE(fs::exists(names.mask));
+    EXPECT_TRUE(fs::exists(names.transportIn));
+    EXPECT_TRUE(readLayers(f.sidecar()).mask.empty());
+    // Without a selection: the transport files go too.
+    Layers plain = f.sel.layers;
+    plain.context = nullptr;
+    writeLayers(f.base, plain, nullptr, {EnvmapLayout::Cube, 0});
+    EXPECT_EQ(listed(),
+              (std::vector<std::string>{"set.bg.exr", "set.fg.exr", "set.layers.json", "set.notes.txt"}));
+
+    // A sidecar edited to name a file elsewhere: that file is not the set's to remove, and the
+    // set's own mask, which the sidecar no longer names, is not touched either.
+    f.write(EnvmapLayout::Cube);
+    fs::copy_file(names.mask, f.dir.file("elsewhere.exr"));
+    json side = readJson(f.sidecar());
+    side["mask"]["file"] = "elsewhere.exr";
+    writeJson(f.sidecar(), side);
+    f.write(EnvmapLayout::Cube, /*withMask=*/false);
+    EXPECT_TRUE(fs::exists(f.dir.file("elsewhere.exr")));
+    EXPECT_TRUE(fs::exists(names.mask));
+
+    // A file in the sidecar's place that is not a layers sidecar names nothing to remove.
+    writeJson(f.sidecar(), json{{"format", "something-else"}, {"mask", {{"file", "set.mask.exr"}}}});
+    f.write(EnvmapLayout::Cube, /*withMask=*/false);
+    EXPECT_TRUE(fs::exists(names.mask));
 }
 
 TEST(LayersIo, AFailedWriteLeavesThePreviousSetAsItWas) {
