@@ -184,6 +184,28 @@ private:
     fs::path path_;
 };
 
+TEST(EnvMapNode, AnExposureChangeReusesTheFilesMapAsAWeightedTerm) {
+    TempDir dir;
+    writeEnvMap(dir / "sky.exr", CubeMap(4, Rgb(0.5f, 1.0f, 2.0f)), EnvmapLayout::Cube);
+    const std::string text = R"({"format": "envylight-graph", "version": 1, "nodes": [
+        {"id": "env", "type": "envy.EnvMap", "params": {"file": "sky.exr", "face_res": 4}}]})";
+    Graph g(builtinNodeRegistry(), parseGraph(text, "g.envy", dir.str()));
+    Evaluator ev;
+    const auto plain = valueAs<EnvMapValue>(ev.evaluate(g.data(), "env", "envmap", 1));
+    const size_t reads = ev.resources().makeCount();
+    g.setParam("env", "exposure", 2.0);
+    const auto bright = valueAs<EnvMapValue>(ev.evaluate(g.data(), "env", "envmap", 1));
+    EXPECT_EQ(ev.resources().makeCount(), reads);  // the file was not read again
+    ASSERT_EQ(bright->linear()->terms().size(), 1u);
+    EXPECT_EQ(bright->linear()->terms()[0].basis, plain->linear()->terms()[0].basis);  // the same texels
+    EXPECT_EQ(bright->linear()->terms()[0].weight, Rgb(4.0f));
+    EXPECT_EQ(bright->map().at(Face::NegZ, 3, 0), Rgb(2, 4, 8));  // 2² · (0.5, 1, 2)
+    // Another face resolution is another map, read and resampled anew.
+    g.setParam("env", "face_res", 2);
+    ev.evaluate(g.data(), "env", "envmap", 1);
+    EXPECT_EQ(ev.resources().makeCount(), reads + 1);
+}
+
 TEST(EnvMapNode, ReadsTurnsAndExposesAndSeesTheFileChange) {
     TempDir dir;
     CubeMap m(4, Rgb(0.5f, 1.0f, 2.0f));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <filesystem>
 #include <fstream>
@@ -191,6 +192,31 @@ TEST_F(SceneGraph, ScalingALayerRecomposesTheRendersAlreadyMade) {
     EXPECT_LT(maxRelativeDifference(composed, direct->image()), 1e-5f);
     // The edit is visible: the tinted foreground changed the image.
     EXPECT_GT(maxRelativeDifference(composed, before->image()), 0.01f);
+}
+
+TEST_F(SceneGraph, AnExposureChangeOnTheMapRecomposesTheRenderOfIt) {
+    graph_->addNode("envy.Render", "plain");
+    graph_->setParam("plain", "terms", 96);
+    graph_->connect({"env", "envmap"}, {"plain", "envmap"});
+    graph_->connect({"scene", "scene"}, {"plain", "scene"});
+    auto render = [&] { return valueAs<ImageValue>(ev_.evaluate(graph_->data(), "plain", "image", 1)); };
+    const auto before = render();
+    ASSERT_EQ(before->parts().size(), 1u);
+    graph_->setParam("env", "exposure", 1.5);
+    const auto after = render();
+    ASSERT_EQ(after->parts().size(), 1u);
+    EXPECT_EQ(after->parts()[0], before->parts()[0]) << "no new transport multiply";
+    // Every pixel the scene covers is 2^1.5 brighter (the plate, drawn from the map, too).
+    const float gain = std::exp2(1.5f);
+    size_t lit = 0;
+    for (int y = 0; y < before->image().height; ++y)
+        for (int x = 0; x < before->image().width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const float b = before->image().at(x, y)[c];
+                EXPECT_NEAR(after->image().at(x, y)[c], gain * b, 1e-5f * (1 + gain * b)) << x << "," << y;
+                lit += b > 0;
+            }
+    EXPECT_GT(lit, 0u);
 }
 
 TEST_F(SceneGraph, AContrastChangeRecomposesAndKeepsTheOutStroke) {
