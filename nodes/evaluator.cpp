@@ -1,5 +1,6 @@
 #include "nodes/evaluator.h"
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -110,6 +111,8 @@ public:
     void progress(const std::string& id, double f) const {
         if (opts_.progress) opts_.progress(id, f);
     }
+    bool timed() const { return bool(opts_.timing); }
+    void timing(const std::string& id, double ms) const { opts_.timing(id, ms); }
     void warn(const std::string& id, const std::string& message) const {
         if (opts_.warning) opts_.warning(id, message);
     }
@@ -133,7 +136,15 @@ namespace {
 class SessionHost final : public EvalHost {
 public:
     SessionHost(EvalSession& s, const Node& n) : s_(s), n_(n) {}
-    ValuePtr pullInput(int index) override { return s_.input(n_, index); }
+    ValuePtr pullInput(int index) override {
+        if (!s_.timed()) return s_.input(n_, index);
+        const auto t0 = std::chrono::steady_clock::now();
+        ValuePtr v = s_.input(n_, index);
+        upstream_ += std::chrono::steady_clock::now() - t0;
+        return v;
+    }
+    /// Time spent pulling inputs (upstream nodes' evaluation), when the session is timed.
+    std::chrono::steady_clock::duration upstream() const { return upstream_; }
     bool isConnected(int index) const override { return s_.connected(n_, index); }
     bool cancelled() const override { return s_.cancelled(); }
     void reportProgress(double f) override { s_.progress(n_.id, f); }
@@ -143,6 +154,7 @@ public:
 private:
     EvalSession& s_;
     const Node& n_;
+    std::chrono::steady_clock::duration upstream_{};
 };
 
 /// An evaluation leaves new results on the heap; where the process keeps a touched reserve
@@ -158,6 +170,7 @@ std::shared_ptr<const NodeOutputs> EvalSession::compute(const Prepared& p) {
     const NodeType& t = *n.type;
     SessionHost host(*this, n);
     EvalContext ctx(t, n.id, frame_, p.params, host);
+    const auto t0 = std::chrono::steady_clock::now();
     try {
         for (size_t i = 0; i < t.inputs.size(); ++i)
             if (!t.inputs[i].optional && !connected(n, int(i)))
@@ -165,6 +178,8 @@ std::shared_ptr<const NodeOutputs> EvalSession::compute(const Prepared& p) {
         t.evaluate(ctx);
         for (size_t i = 0; i < t.outputs.size(); ++i)
             if (!ctx.outputs()[i]) throw Error(t.id + " did not set its output '" + t.outputs[i].name + "'");
+        if (timed())
+            timing(n.id, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0 - host.upstream()).count());
     } catch (const NodeError&) {
         throw;  // an upstream node failed; it is named already
     } catch (const Cancelled&) {

@@ -58,6 +58,10 @@ struct EvalOptions {
     /// Progress of the node being computed (node id, fraction in [0, 1]); called on the
     /// evaluating thread, or on a worker of a node's parallel loop, never concurrently.
     std::function<void(const std::string& node, double fraction)> progress;
+    /// Each node that ran, with its own time in milliseconds (not counting the upstream nodes
+    /// it pulled); called on the evaluating thread after the node finished. Nodes found in
+    /// the cache do not run and are not reported.
+    std::function<void(const std::string& node, double milliseconds)> timing;
     /// Warnings of the nodes that run (node id, message); called on the evaluating thread.
     std::function<void(const std::string& node, const std::string& message)> warning;
 };

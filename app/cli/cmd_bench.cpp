@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -69,6 +71,9 @@ long minorFaults() {
 /// contrast change there too. Both should only re-compose the layers' renders; the blur,
 /// and the selection's ε, re-evaluate every node downstream and multiply the transport.
 ///
+/// graph_update_detail.node_ms gives, per change, the median own time of each node that
+/// re-ran (EvalOptions::timing), which shows where an update's time goes.
+///
 /// Before each change the bench waits for the heap reserve (core/util/heap_reserve.h) to
 /// refill, as the time between a user's edits lets it; graph_update_detail records that
 /// wait, and the page faults each update took, so a run without the reserve
@@ -84,27 +89,49 @@ nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs, nlohmann:
     Evaluator evaluator;
     evaluator.evaluate(graph.data(), "render", "image", 1);  // warm: transport, PRT, layers
     nlohmann::json out;
-    auto timeChange = [&](const char* key, const char* node, const char* param, double base, double step) {
+    // Times \p runs changes made by set(i), each to a value not seen before.
+    auto timeChanges = [&](const char* key, const std::function<void(int)>& set) {
         std::vector<double> ms, refillMs, faults;
+        std::map<std::string, std::vector<double>> nodeMs;  // each node's own time, per run
+        EvalOptions opts;
+        opts.timing = [&](const std::string& node, double t) { nodeMs[node].push_back(t); };
         for (int i = 0; i < runs; ++i) {
             const auto w = Clock::now();
             HeapReserve::waitIdle();
             refillMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - w).count());
-            graph.setParam(node, param, ParamValue(base + step * (i + 1)));
+            set(i);
             const long f0 = minorFaults();
             const auto t = Clock::now();
-            evaluator.evaluate(graph.data(), "render", "image", 1);
+            evaluator.evaluate(graph.data(), "render", "image", 1, opts);
             ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
             faults.push_back(double(minorFaults() - f0));
         }
         out[key] = bench::median(ms);
+        for (auto& [node, t] : nodeMs) detail["node_ms"][key][node] = bench::median(t);
         detail["page_faults"][key] = bench::median(faults);
         detail["refill_wait_ms"][key] = bench::median(refillMs);
+    };
+    auto timeChange = [&](const char* key, const char* node, const char* param, double base, double step) {
+        timeChanges(key, [&](int i) { graph.setParam(node, param, ParamValue(base + step * (i + 1))); });
+    };
+    // A stroke point of \p node's strokes, \p group's first stroke, moved one pixel right per run.
+    auto timeStrokeMove = [&](const char* key, const char* node, const char* group) {
+        const nlohmann::json original = std::get<JsonBlob>(graph.data().findNode(node)->param("strokes").constant()).json();
+        timeChanges(key, [&](int i) {
+            nlohmann::json s = original;
+            s[group][0]["points"][0][0] = s[group][0]["points"][0][0].get<double>() + (i + 1);
+            graph.setParam(node, "strokes", ParamValue(JsonBlob(s)));
+        });
     };
     timeChange("brightness", "sky_tint", "scale", 1.0, 0.01);
     timeChange("contrast", "bench_contrast", "alpha", 1.0, 0.01);
     timeChange("blur", "shadow_blur", "size", 0.02, 0.001);
     timeChange("select_eps", "sky_select", "eps_scale", 1.0, 0.01);
+    // Further changes, each re-running what follows it (docs/benchmarks.md).
+    timeChange("shadow_contrast", "shadow_contrast", "alpha", 1.0, 0.05);
+    timeChange("env_exposure", "env", "exposure", 0.0, 0.01);
+    timeStrokeMove("highlight_target", "sun_move", "target");
+    timeStrokeMove("sky_in_stroke", "sky_select", "in");
     detail["heap_reserve_mb"] = HeapReserve::running() ? double(HeapReserve::kDefaultHeadroom >> 20) : 0.0;
     return out;
 }

@@ -2,6 +2,10 @@
 // threads and cancellation, on tiny maps through instrumented test node types.
 #include <gtest/gtest.h>
 
+#include <map>
+
+#include <chrono>
+
 #include <barrier>
 #include <thread>
 
@@ -33,6 +37,32 @@ void buildChains(Graph& g) {
     g.connect({"c1", "envmap"}, {"a1", "a"});
     g.connect({"a1", "envmap"}, {"a2", "a"});
     g.connect({"c2", "envmap"}, {"a3", "a"});
+}
+
+TEST_F(EvaluatorTest, TimingReportsEachNodeThatRanWithItsOwnTime) {
+    // src → slow (40 ms of its own) → add: add's own time leaves out the slow node it pulled.
+    g.addNode("test.Const", "src");
+    g.addNode("test.Slow", "slow");
+    g.addNode("test.Add", "add");
+    g.setParam("slow", "ms", 40);
+    g.connect({"src", "envmap"}, {"slow", "envmap"});
+    g.connect({"slow", "envmap"}, {"add", "a"});
+    std::map<std::string, double> ms;
+    EvalOptions opts;
+    opts.timing = [&](const std::string& node, double t) { ms[node] += t; };
+    const auto t0 = std::chrono::steady_clock::now();
+    ev.evaluate(g.data(), "add", "envmap", 1, opts);
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_EQ(ms.size(), 3u);
+    EXPECT_GE(ms["slow"], 40.0);
+    EXPECT_LT(ms["add"], 20.0);  // a 2² map sum, not the 40 ms upstream
+    EXPECT_LE(ms["src"] + ms["slow"] + ms["add"], wall + 0.5);
+    // After a change to add alone, only add runs and is reported.
+    ms.clear();
+    g.setParam("add", "gain", 2.0);
+    ev.evaluate(g.data(), "add", "envmap", 1, opts);
+    EXPECT_EQ(ms.size(), 1u);
+    EXPECT_TRUE(ms.count("add"));
 }
 
 TEST_F(EvaluatorTest, EvaluatesOnlyWhatTheOutputDependsOn) {
