@@ -13,3 +13,14 @@ if(TARGET envy_cli_tests)
   add_dependencies(envy_cli_tests envylight)
   target_compile_definitions(envy_cli_tests PRIVATE ENVY_CLI="$<TARGET_FILE:envylight>")
 endif()
+
+# The GUI tests drive the real widgets on Qt's offscreen platform (no display needed), with
+# their own main() (a QApplication must exist first), so not through envy_tests().
+if(TARGET envy_gui)
+  file(GLOB _gui_test_srcs CONFIGURE_DEPENDS gui/*.cpp)
+  add_executable(envy_gui_tests ${_gui_test_srcs})
+  target_link_libraries(envy_gui_tests PRIVATE envy_gui GTest::gtest)
+  target_compile_definitions(envy_gui_tests PRIVATE ENVY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(envy_gui_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 120 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+endif()

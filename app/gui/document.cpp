@@ -1,0 +1,130 @@
+#include "app/gui/document.h"
+
+#include <QDir>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "nodes/graph_file.h"
+
+namespace envy::gui {
+
+using namespace envy::nodes;
+
+Document::Document(QObject* parent) : QObject(parent) {
+    graph_.setBaseDir(QDir::currentPath().toStdString());
+    graph_.addObserver(this);
+}
+
+Document::~Document() { graph_.removeObserver(this); }
+
+void Document::newGraph() {
+    GraphData empty;
+    empty.baseDir = QDir::currentPath().toStdString();
+    path_.clear();
+    graph_.reset(std::move(empty));
+    savedRevision_ = graph_.revision();
+    emit fileStateChanged();
+}
+
+void Document::open(const std::string& path) {
+    GraphData data = loadGraph(path, graph_.registry());  // throws before anything changes
+    path_ = std::filesystem::absolute(path).lexically_normal().string();
+    viewed_.clear();
+    graph_.reset(std::move(data));
+    savedRevision_ = graph_.revision();
+    emit fileStateChanged();
+}
+
+void Document::save(const std::string& path) {
+    saveGraph(graph_.data(), path);
+    path_ = std::filesystem::absolute(path).lexically_normal().string();
+    savedRevision_ = graph_.revision();
+    emit fileStateChanged();
+}
+
+void Document::setFrame(int frame) {
+    const FrameRange r = graph_.data().frames;
+    frame = std::clamp(frame, r.start, std::max(r.start, r.end));
+    if (frame == frame_) return;
+    frame_ = frame;
+    emit frameChanged(frame_);
+}
+
+void Document::select(const std::string& id) {
+    const std::string next = graph_.data().findNode(id) ? id : std::string();
+    if (next == selected_) return;
+    selected_ = next;
+    emit selectionChanged();
+}
+
+std::string Document::viewed() const {
+    const GraphData& g = graph_.data();
+    if (!viewed_.empty() && g.findNode(viewed_)) return viewed_;
+    if (g.findNode("render")) return "render";
+    for (const auto& [id, node] : g.nodes)
+        if (node->type->id == "envy.Render") return id;
+    return {};
+}
+
+void Document::setViewed(const std::string& id) {
+    if (!graph_.data().findNode(id) || id == viewed()) return;
+    viewed_ = id;
+    emit viewedChanged();
+}
+
+std::pair<std::string, std::string> Document::shownOutput() const {
+    auto imageOutput = [&](const std::string& id) -> std::string {
+        const Node* n = graph_.data().findNode(id);
+        if (!n) return {};
+        for (const PortSpec& p : n->type->outputs)
+            if (p.type == PortType::Image) return p.name;
+        return {};
+    };
+    if (std::string out = imageOutput(selected_); !out.empty()) return {selected_, out};
+    const std::string v = viewed();
+    if (std::string out = imageOutput(v); !out.empty()) return {v, out};
+    return {};
+}
+
+void Document::touched() {
+    emit graphChanged();
+    emit fileStateChanged();
+}
+
+void Document::nodeAdded(const Graph&, const std::string&) {
+    emit nodesChanged();
+    touched();
+}
+
+void Document::nodeRemoved(const Graph&, const std::string& id) {
+    if (id == selected_) {
+        selected_.clear();
+        emit selectionChanged();
+    }
+    emit nodesChanged();
+    touched();
+}
+
+void Document::frameRangeChanged(const Graph&) {
+    emit framesChanged();
+    setFrame(frame_);
+    touched();
+}
+
+void Document::graphReset(const Graph&) {
+    resetState();
+    emit nodesChanged();
+    emit framesChanged();
+    touched();
+}
+
+void Document::resetState() {
+    frame_ = graph_.data().frames.start;
+    selected_.clear();
+    emit frameChanged(frame_);
+    emit selectionChanged();
+    emit viewedChanged();
+}
+
+}  // namespace envy::gui

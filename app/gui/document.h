@@ -1,0 +1,85 @@
+#pragma once
+/// \file What the GUI edits: one Graph, the file it came from, the current frame, the selected
+/// node and the node the viewer shows. The Graph stays the model (its observers hear of every
+/// mutation); the Document only adds what a window needs around it and says so with signals.
+#include <QObject>
+
+#include <string>
+#include <utility>
+
+#include "nodes/graph.h"
+
+namespace envy::gui {
+
+class Document : public QObject, public nodes::GraphObserver {
+    Q_OBJECT
+public:
+    explicit Document(QObject* parent = nullptr);
+    ~Document() override;
+
+    nodes::Graph& graph() { return graph_; }
+    const nodes::Graph& graph() const { return graph_; }
+
+    /// The file the graph was loaded from or last saved to ("" for a new graph).
+    const std::string& path() const { return path_; }
+    /// Whether the graph changed since it was loaded, saved or made new.
+    bool modified() const { return graph_.revision() != savedRevision_; }
+
+    /// An empty graph, relative paths resolving against the working directory.
+    void newGraph();
+    /// Loads \p path; throws envy::Error (GraphFileError: every problem with file:line:col and
+    /// node id) and leaves the current graph as it was.
+    void open(const std::string& path);
+    /// Saves to \p path (atomic); throws envy::Error on failure.
+    void save(const std::string& path);
+
+    int frame() const { return frame_; }
+    /// Clamped to the graph's frame range.
+    void setFrame(int frame);
+
+    const std::string& selected() const { return selected_; }
+    void select(const std::string& id);
+
+    /// The node the viewer falls back to: the one set with setViewed() while it exists, else
+    /// the node named "render", else the first Render node by id; "" if none.
+    std::string viewed() const;
+    void setViewed(const std::string& id);
+
+    /// The node and Image output the viewer shows: the selected node's first Image output,
+    /// else the viewed node's; empty strings if neither has one.
+    std::pair<std::string, std::string> shownOutput() const;
+
+signals:
+    /// Any mutation of the graph (after it is made).
+    void graphChanged();
+    /// The set of nodes changed (added, removed, or the graph replaced).
+    void nodesChanged();
+    /// The path or the modified mark changed.
+    void fileStateChanged();
+    void frameChanged(int frame);
+    void framesChanged();
+    void selectionChanged();
+    void viewedChanged();
+
+private:
+    void nodeAdded(const nodes::Graph&, const std::string&) override;
+    void nodeRemoved(const nodes::Graph&, const std::string& id) override;
+    void paramChanged(const nodes::Graph&, const std::string&, const std::string&) override { touched(); }
+    void nodeMoved(const nodes::Graph&, const std::string&) override { touched(); }
+    void connectionAdded(const nodes::Graph&, const nodes::Connection&) override { touched(); }
+    void connectionRemoved(const nodes::Graph&, const nodes::Connection&) override { touched(); }
+    void frameRangeChanged(const nodes::Graph&) override;
+    void graphReset(const nodes::Graph&) override;
+    void touched();
+    /// After the content was replaced: back to the first frame, nothing selected.
+    void resetState();
+
+    nodes::Graph graph_;
+    std::string path_;
+    uint64_t savedRevision_ = 0;
+    int frame_ = 1;
+    std::string selected_;
+    std::string viewed_;
+};
+
+}  // namespace envy::gui

@@ -1,0 +1,390 @@
+#include "app/gui/graph_view.h"
+
+#include <QGraphicsSceneContextMenuEvent>
+#include <QGraphicsSceneMouseEvent>
+#include <QKeyEvent>
+#include <QMenu>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/gui/document.h"
+
+namespace envy::gui {
+
+using namespace envy::nodes;
+
+namespace {
+
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+QColor portColor(PortType t) {
+    switch (t) {
+        case PortType::EnvMap: return QColor(230, 180, 60);
+        case PortType::Layers: return QColor(90, 170, 230);
+        case PortType::Image: return QColor(120, 210, 120);
+        case PortType::Scene: return QColor(200, 120, 220);
+    }
+    return Qt::gray;
+}
+
+/// Reach of a port dot for the mouse, in scene units (larger than the dot: easier to hit).
+constexpr double kPortReach = 9;
+
+}  // namespace
+
+// ---- NodeItem ----
+
+NodeItem::NodeItem(const Node& node) : id_(node.id), type_(node.type) {
+    setFlags(ItemIsMovable | ItemIsSelectable | ItemSendsGeometryChanges);
+    setPos(node.position.x, node.position.y);
+    setToolTip(qs(node.type->id + "\n" + node.type->doc));
+    setZValue(1);
+}
+
+QRectF NodeItem::boundingRect() const {
+    const size_t ports = std::max(type_->inputs.size(), type_->outputs.size());
+    return QRectF(-kPortRadius, 0, kWidth + 2 * kPortRadius, kHeader + kPortStep * double(ports) + 4);
+}
+
+QPointF NodeItem::inputPos(const std::string& port) const {
+    const int i = type_->inputIndex(port);
+    return mapToScene(0, kHeader + kPortStep * (std::max(i, 0) + 0.5));
+}
+
+QPointF NodeItem::outputPos(const std::string& port) const {
+    const int i = type_->outputIndex(port);
+    return mapToScene(kWidth, kHeader + kPortStep * (std::max(i, 0) + 0.5));
+}
+
+std::string NodeItem::outputAt(QPointF p) const {
+    for (const PortSpec& s : type_->outputs)
+        if (QLineF(p, outputPos(s.name)).length() <= kPortReach) return s.name;
+    return {};
+}
+
+std::string NodeItem::inputAt(QPointF p) const {
+    for (const PortSpec& s : type_->inputs)
+        if (QLineF(p, inputPos(s.name)).length() <= kPortReach) return s.name;
+    return {};
+}
+
+void NodeItem::setFailed(bool failed) {
+    if (failed_ == failed) return;
+    failed_ = failed;
+    update();
+}
+
+void NodeItem::setViewed(bool viewed) {
+    if (viewed_ == viewed) return;
+    viewed_ = viewed;
+    update();
+}
+
+void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
+    const QRectF body(0, 0, kWidth, boundingRect().height());
+    p->setRenderHint(QPainter::Antialiasing);
+    QPen border(failed_ ? QColor(230, 40, 40) : isSelected() ? QColor(255, 200, 60) : QColor(20, 20, 20));
+    border.setWidthF(failed_ || isSelected() ? 2.5 : 1.0);
+    p->setPen(border);
+    p->setBrush(QColor(60, 62, 66));
+    p->drawRoundedRect(body, 5, 5);
+    p->fillRect(QRectF(1, 1, kWidth - 2, kHeader - 2), viewed_ ? QColor(70, 100, 70) : QColor(80, 82, 88));
+    p->setPen(Qt::white);
+    QFont f = p->font();
+    f.setBold(true);
+    p->setFont(f);
+    p->drawText(QRectF(6, 2, kWidth - 12, 18), Qt::AlignLeft | Qt::AlignVCenter, qs(id_) + (viewed_ ? "  [view]" : ""));
+    f.setBold(false);
+    f.setPointSizeF(f.pointSizeF() * 0.85);
+    p->setFont(f);
+    p->setPen(QColor(200, 200, 200));
+    p->drawText(QRectF(6, 18, kWidth - 12, 16), Qt::AlignLeft | Qt::AlignVCenter, qs(type_->displayName));
+    auto drawPorts = [&](const std::vector<PortSpec>& ports, double x, Qt::Alignment align) {
+        for (size_t i = 0; i < ports.size(); ++i) {
+            const double y = kHeader + kPortStep * (double(i) + 0.5);
+            p->setPen(Qt::black);
+            p->setBrush(portColor(ports[i].type));
+            p->drawEllipse(QPointF(x, y), kPortRadius, kPortRadius);
+            p->setPen(QColor(220, 220, 220));
+            p->drawText(QRectF(10, y - 8, kWidth - 20, 16), align | Qt::AlignVCenter, qs(ports[i].name));
+        }
+    };
+    drawPorts(type_->inputs, 0, Qt::AlignLeft);
+    drawPorts(type_->outputs, kWidth, Qt::AlignRight);
+}
+
+QVariant NodeItem::itemChange(GraphicsItemChange change, const QVariant& value) {
+    if (change == ItemPositionHasChanged && scene())
+        if (auto* s = dynamic_cast<GraphScene*>(scene())) s->nodeItemMoved(id_);
+    return QGraphicsItem::itemChange(change, value);
+}
+
+// ---- EdgeItem ----
+
+EdgeItem::EdgeItem(Connection c) : c_(std::move(c)) {
+    setPen(QPen(QColor(200, 200, 200), 2));
+    setZValue(0);
+    setToolTip(qs(c_.from.str() + " → " + c_.to.str()));
+}
+
+void EdgeItem::track(const NodeItem* from, const NodeItem* to) {
+    if (!from || !to) return;
+    const QPointF a = from->outputPos(c_.from.port), b = to->inputPos(c_.to.port);
+    const double dx = std::max(40.0, std::abs(b.x() - a.x()) * 0.5);
+    QPainterPath path(a);
+    path.cubicTo(a + QPointF(dx, 0), b - QPointF(dx, 0), b);
+    setPath(path);
+}
+
+// ---- GraphScene ----
+
+GraphScene::GraphScene(Document& doc, QObject* parent) : QGraphicsScene(parent), doc_(doc) {
+    setBackgroundBrush(QColor(40, 40, 42));
+    doc_.graph().addObserver(this);
+    connect(this, &QGraphicsScene::selectionChanged, this, [this] { syncSelectionToDocument(); });
+    connect(&doc_, &Document::selectionChanged, this, [this] { syncSelectionFromDocument(); });
+    connect(&doc_, &Document::viewedChanged, this, [this] {
+        const std::string v = doc_.viewed();
+        for (auto& [id, item] : nodes_) item->setViewed(id == v);
+    });
+    rebuild();
+}
+
+GraphScene::~GraphScene() { doc_.graph().removeObserver(this); }
+
+NodeItem* GraphScene::nodeItem(const std::string& id) const {
+    auto it = nodes_.find(id);
+    return it == nodes_.end() ? nullptr : it->second;
+}
+
+void GraphScene::rebuild() {
+    syncing_ = true;
+    clear();  // deletes every item, the drag line included
+    dragLine_ = nullptr;
+    nodes_.clear();
+    edges_.clear();
+    failed_.clear();
+    for (const auto& [id, node] : doc_.graph().data().nodes) {
+        auto* item = new NodeItem(*node);
+        addItem(item);
+        nodes_[id] = item;
+    }
+    for (const Connection& c : doc_.graph().data().connections()) addEdge(c);
+    const std::string v = doc_.viewed();
+    for (auto& [id, item] : nodes_) item->setViewed(id == v);
+    syncing_ = false;
+}
+
+void GraphScene::addEdge(const Connection& c) {
+    auto* e = new EdgeItem(c);
+    addItem(e);
+    edges_[c.to] = e;
+    e->track(nodeItem(c.from.node), nodeItem(c.to.node));
+}
+
+void GraphScene::nodeAdded(const Graph& g, const std::string& id) {
+    auto* item = new NodeItem(*g.data().findNode(id));
+    addItem(item);
+    nodes_[id] = item;
+    item->setViewed(id == doc_.viewed());
+}
+
+void GraphScene::nodeRemoved(const Graph&, const std::string& id) {
+    if (NodeItem* item = nodeItem(id)) {
+        nodes_.erase(id);
+        syncing_ = true;
+        delete item;
+        syncing_ = false;
+    }
+    if (failed_ == id) failed_.clear();
+}
+
+void GraphScene::nodeMoved(const Graph& g, const std::string& id) {
+    NodeItem* item = nodeItem(id);
+    const Node* n = g.data().findNode(id);
+    if (item && n && item->pos() != QPointF(n->position.x, n->position.y)) item->setPos(n->position.x, n->position.y);
+}
+
+void GraphScene::connectionAdded(const Graph&, const Connection& c) { addEdge(c); }
+
+void GraphScene::connectionRemoved(const Graph&, const Connection& c) {
+    auto it = edges_.find(c.to);
+    if (it == edges_.end()) return;
+    delete it->second;
+    edges_.erase(it);
+}
+
+void GraphScene::graphReset(const Graph&) { rebuild(); }
+
+void GraphScene::nodeItemMoved(const std::string& id) {
+    for (auto& [to, e] : edges_)
+        if (e->connection().from.node == id || e->connection().to.node == id)
+            e->track(nodeItem(e->connection().from.node), nodeItem(e->connection().to.node));
+}
+
+void GraphScene::setFailedNode(const std::string& id) {
+    if (NodeItem* old = nodeItem(failed_)) old->setFailed(false);
+    failed_ = id;
+    if (NodeItem* item = nodeItem(id)) item->setFailed(true);
+}
+
+bool GraphScene::connectPorts(const Endpoint& from, const Endpoint& to) {
+    try {
+        doc_.graph().connect(from, to);
+        return true;
+    } catch (const std::exception& e) {
+        emit message(QString("cannot connect %1 to %2: %3").arg(qs(from.str()), qs(to.str()), e.what()));
+        return false;
+    }
+}
+
+std::string GraphScene::addNodeAt(const std::string& typeId, QPointF pos) {
+    try {
+        const std::string id = doc_.graph().addNode(typeId, "", glm::dvec2(pos.x(), pos.y()));
+        doc_.select(id);
+        return id;
+    } catch (const std::exception& e) {
+        emit message(QString("cannot add %1: %2").arg(qs(typeId), e.what()));
+        return {};
+    }
+}
+
+void GraphScene::removeSelected() {
+    const std::string id = doc_.selected();
+    if (id.empty()) return;
+    try {
+        doc_.graph().removeNode(id);
+    } catch (const std::exception& e) {
+        emit message(e.what());
+    }
+}
+
+NodeItem* GraphScene::nodeItemAt(QPointF p) const {
+    for (QGraphicsItem* item : items(p))
+        if (auto* n = dynamic_cast<NodeItem*>(item)) return n;
+    return nullptr;
+}
+
+void GraphScene::syncSelectionToDocument() {
+    if (syncing_) return;
+    std::string id;
+    for (QGraphicsItem* item : selectedItems())
+        if (auto* n = dynamic_cast<NodeItem*>(item)) {
+            id = n->id();
+            break;
+        }
+    syncing_ = true;
+    doc_.select(id);
+    syncing_ = false;
+}
+
+void GraphScene::syncSelectionFromDocument() {
+    if (syncing_) return;
+    syncing_ = true;
+    clearSelection();
+    if (NodeItem* item = nodeItem(doc_.selected())) item->setSelected(true);
+    syncing_ = false;
+}
+
+void GraphScene::mousePressEvent(QGraphicsSceneMouseEvent* e) {
+    if (e->button() == Qt::LeftButton)
+        if (NodeItem* n = nodeItemAt(e->scenePos())) {
+            const std::string out = n->outputAt(e->scenePos());
+            if (!out.empty()) {  // start a connection instead of moving the node
+                dragFrom_ = {n->id(), out};
+                dragLine_ = addPath(QPainterPath(), QPen(QColor(255, 220, 120), 2, Qt::DashLine));
+                dragLine_->setZValue(2);
+                e->accept();
+                return;
+            }
+        }
+    QGraphicsScene::mousePressEvent(e);
+}
+
+void GraphScene::mouseMoveEvent(QGraphicsSceneMouseEvent* e) {
+    if (dragLine_) {
+        const NodeItem* from = nodeItem(dragFrom_.node);
+        QPainterPath path(from ? from->outputPos(dragFrom_.port) : e->scenePos());
+        path.lineTo(e->scenePos());
+        dragLine_->setPath(path);
+        return;
+    }
+    QGraphicsScene::mouseMoveEvent(e);
+}
+
+void GraphScene::mouseReleaseEvent(QGraphicsSceneMouseEvent* e) {
+    if (dragLine_) {
+        delete dragLine_;
+        dragLine_ = nullptr;
+        if (NodeItem* n = nodeItemAt(e->scenePos())) {
+            const std::string in = n->inputAt(e->scenePos());
+            if (!in.empty()) connectPorts(dragFrom_, {n->id(), in});
+            else emit message("drop a connection on an input port (the dots on a node's left)");
+        }
+        return;
+    }
+    QGraphicsScene::mouseReleaseEvent(e);
+    // A drag ends: store the positions that changed (one mutation per node and drag).
+    for (auto& [id, item] : nodes_) {
+        const Node* n = doc_.graph().data().findNode(id);
+        if (n && QPointF(n->position.x, n->position.y) != item->pos()) {
+            try {
+                doc_.graph().setPosition(id, glm::dvec2(item->pos().x(), item->pos().y()));
+            } catch (const std::exception& ex) {
+                emit message(ex.what());
+            }
+        }
+    }
+}
+
+void GraphScene::keyPressEvent(QKeyEvent* e) {
+    if ((e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) && !focusItem()) {
+        removeSelected();
+        return;
+    }
+    QGraphicsScene::keyPressEvent(e);
+}
+
+void GraphScene::contextMenuEvent(QGraphicsSceneContextMenuEvent* e) {
+    QMenu menu;
+    QMenu* add = menu.addMenu("Add node");
+    std::map<std::string, QMenu*> categories;
+    for (const NodeType* t : doc_.graph().registry().types()) {
+        QMenu*& sub = categories[t->category.empty() ? "Other" : t->category];
+        if (!sub) sub = add->addMenu(qs(t->category.empty() ? "Other" : t->category));
+        QAction* a = sub->addAction(qs(t->displayName));
+        a->setToolTip(qs(t->id));
+        const std::string typeId = t->id;
+        const QPointF pos = e->scenePos();
+        connect(a, &QAction::triggered, this, [this, typeId, pos] { addNodeAt(typeId, pos); });
+    }
+    if (NodeItem* n = nodeItemAt(e->scenePos())) {
+        const std::string id = n->id();
+        menu.addAction(QString("Delete %1").arg(qs(id)), this, [this, id] {
+            doc_.select(id);
+            removeSelected();
+        });
+        const std::string in = n->inputAt(e->scenePos());
+        if (!in.empty() && doc_.graph().data().sourceOf({id, in}))
+            menu.addAction(QString("Disconnect %1.%2").arg(qs(id), qs(in)), this, [this, id, in] { doc_.graph().disconnect({id, in}); });
+    }
+    menu.exec(e->screenPos());
+}
+
+// ---- GraphView ----
+
+GraphView::GraphView(GraphScene* scene, QWidget* parent) : QGraphicsView(scene, parent) {
+    setRenderHint(QPainter::Antialiasing);
+    setDragMode(QGraphicsView::RubberBandDrag);
+    setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+}
+
+void GraphView::wheelEvent(QWheelEvent* e) {
+    const double f = std::pow(1.0015, e->angleDelta().y());
+    scale(f, f);
+}
+
+}  // namespace envy::gui

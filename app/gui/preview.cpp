@@ -1,0 +1,73 @@
+#include "app/gui/preview.h"
+
+#include <cstring>
+#include <vector>
+
+#include "core/util/heap_reserve.h"
+#include "nodes/value.h"
+
+namespace envy::gui {
+
+using namespace envy::nodes;
+
+QImage toDisplayImage(const ImageRgb& image, const DisplayTransform& display) {
+    std::vector<uint8_t> rgb8;
+    display.apply(image, rgb8);
+    const int w = image.width, h = image.height;
+    QImage out(w, h, QImage::Format_RGB888);
+    for (int y = 0; y < h; ++y) std::memcpy(out.scanLine(y), rgb8.data() + size_t(y) * size_t(w) * 3, size_t(w) * 3);
+    return out;
+}
+
+Preview::Preview(QObject* parent) : QObject(parent) {
+    try {
+        display_.emplace(DisplaySettings{});
+    } catch (const std::exception& e) {
+        // Evaluation still runs (and errors still show); only images cannot be displayed.
+        displayError_ = QString::fromStdString(std::string("display transform: ") + e.what());
+    }
+    session_ = std::make_unique<PreviewSession>(evaluator_, [this](const PreviewResult& r) { onResult(r); });
+}
+
+Preview::~Preview() { session_.reset(); }
+
+void Preview::request(const Graph& graph, const std::string& node, const std::string& output, int frame) {
+    session_->request({graph.snapshot(), graph.revision(), node, output, frame});
+}
+
+void Preview::cancel() { session_->cancel(); }
+
+void Preview::onResult(const PreviewResult& r) {
+    PreviewUpdate u;
+    u.revision = r.revision;
+    u.frame = r.frame;
+    u.node = QString::fromStdString(r.node);
+    u.milliseconds = r.milliseconds;
+    if (!r.error.empty()) {
+        u.error = QString::fromStdString(r.error);
+        u.errorNode = QString::fromStdString(r.errorNode);
+    } else if (auto img = valueAs<ImageValue>(r.value); !img) {
+        u.error = QString("node '%1': output '%2' is not an image").arg(u.node, QString::fromStdString(r.output));
+        u.errorNode = u.node;
+    } else if (!display_) {
+        u.error = displayError_;
+    } else {
+        try {
+            u.image = toDisplayImage(img->image(), *display_);
+        } catch (const std::exception& e) {
+            u.error = QString::fromStdString(std::string("display transform: ") + e.what());
+        }
+    }
+    // The queued call is dropped if this object is gone by then (~Preview joins the worker
+    // first, so no call is posted after it).
+    QMetaObject::invokeMethod(this, [this, u] { deliver(u); }, Qt::QueuedConnection);
+}
+
+void Preview::deliver(const PreviewUpdate& u) {
+    HeapReserve::poke();  // refill the touched headroom while the user looks
+    if (u.revision < shownRevision_) return;  // an older graph than the one on screen
+    shownRevision_ = u.revision;
+    emit updated(u);
+}
+
+}  // namespace envy::gui
