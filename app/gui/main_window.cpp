@@ -125,8 +125,14 @@ void MainWindow::buildMenus() {
 
     QMenu* node = menuBar()->addMenu("&Node");
     node->addAction("&View selected", this, [this] { viewSelected(); }, QKeySequence(Qt::Key_V));
-    QAction* del = node->addAction("&Delete selected", this, [this] { scene_->removeSelected(); });
+    // Delete and Backspace act only in the node graph, so they never remove a node while
+    // the focus is on a parameter or the viewer.
+    auto* del = new QAction("&Delete selected", this);
     del->setShortcuts({QKeySequence::Delete, QKeySequence(Qt::Key_Backspace)});
+    del->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    connect(del, &QAction::triggered, this, [this] { scene_->removeSelected(); });
+    graphView_->addAction(del);
+    node->addAction(del);
     node->addAction("&Clear strokes", this, [this] { clearStrokes(); });
 }
 

@@ -151,6 +151,18 @@ TEST_F(GuiTest, ConnectingPortsGoesThroughTheGraphAndARefusalIsReported) {
     EXPECT_EQ(graph().data().sourceOf({"render", "scene"})->str(), "scene.scene");
 }
 
+TEST_F(GuiTest, DeleteRemovesTheSelectedNodeAndTheViewerSaysWhatToDo) {
+    w_->document().select("render");
+    w_->graphScene().removeSelected();
+    EXPECT_EQ(graph().data().findNode("render"), nullptr);
+    EXPECT_EQ(w_->graphScene().nodeCount(), 3u);
+    EXPECT_EQ(w_->document().selected(), "");
+    EXPECT_EQ(w_->paramPanel().node(), "");
+    // No Render node is left to view.
+    ASSERT_TRUE(waitFor([&] { return w_->viewer().error().contains("Nothing to view"); }));
+    EXPECT_TRUE(w_->viewer().image().isNull());
+}
+
 TEST_F(GuiTest, EditingAFloatThroughItsWidgetChangesTheGraphAndARefusalReverts) {
     w_->document().select("sel");
     ParamPanel& p = w_->paramPanel();
