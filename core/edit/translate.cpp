@@ -42,10 +42,20 @@ TranslationResult translateHighlight(const Layers& layers, const TransportSource
         if (!progress) return {};
         return [&progress, offset](double f) { return progress(offset + 0.5 * f); };
     };
+    return translateHighlight(layers, averageTransport(transport, ref, m, half(0)),
+                              averageTransport(transport, tgt, m, half(0.5)), target);
+}
+
+TranslationResult translateHighlight(const Layers& layers, const StrokeTransport& reference,
+                                     const StrokeTransport& target, LayerTarget layer) {
     // §3.2: ω_r, ω_t = directions of maximum average transport of the two strokes.
-    const Vec3 from = maxTransportDirection(averageTransport(transport, ref, m, half(0)).density);
-    const Vec3 to = maxTransportDirection(averageTransport(transport, tgt, m, half(0.5)).density);
-    return rotateBy(layers, target, from, to);
+    const int m = layers.layer(layer).faceRes();
+    if (reference.density.faceRes() != m || target.density.faceRes() != m)
+        throw Error("translate-highlight", "stroke transports at face resolution " +
+                                               std::to_string(reference.density.faceRes()) + "/" +
+                                               std::to_string(target.density.faceRes()) + ", the layer at " +
+                                               std::to_string(m));
+    return rotateBy(layers, layer, maxTransportDirection(reference.density), maxTransportDirection(target.density));
 }
 
 TranslationResult translateShadow(const Layers& layers, const TransportSource& transport,

@@ -3,6 +3,7 @@
 /// where the feature is, a target stroke where it should go; the target layer (the
 /// foreground by default) is rotated by the minimal rotation taking ω_r to ω_t.
 #include "core/edit/layers.h"
+#include "core/edit/stroke_transport.h"
 #include "core/scene/raytracer.h"
 #include "core/transport/transport_source.h"
 #include "core/util/progress.h"
@@ -24,6 +25,11 @@ struct TranslationResult {
 TranslationResult translateHighlight(const Layers& layers, const TransportSource& transport,
                                      const StrokeSet& strokes, LayerTarget target = LayerTarget::Foreground,
                                      ProgressFn progress = {});
+/// The same from the strokes' averaged transports (averageTransport at the layer's face
+/// resolution), for callers that keep them: moving only the target stroke then reads only
+/// its rows.
+TranslationResult translateHighlight(const Layers& layers, const StrokeTransport& reference,
+                                     const StrokeTransport& target, LayerTarget layer = LayerTarget::Foreground);
 
 /// Shadows: rays from the target layer's brightest direction toward the scene points of
 /// the reference stroke's pixels find the occluders; the pivot is the mean of all their

@@ -33,17 +33,21 @@ void declareShadow(NodeDeclBuilder& b) {
     declareCommon(b);
 }
 
-/// The result of a translation at the "amount" asked.
-void output(EvalContext& ctx, const LayersValue& in, TranslationResult r) {
+/// The result of a translation at the "amount" asked, keeping \p held (the strokes' averaged
+/// transports, which later evaluations reuse while this result holds them).
+void output(EvalContext& ctx, const LayersValue& in, TranslationResult r,
+            std::vector<std::shared_ptr<const StrokeTransport>> held = {}) {
     const double amount = ctx.getFloat("amount");
+    std::shared_ptr<const LayersValue> out;
     if (amount >= 1.0) {
-        ctx.setOutput("layers", LayersValue::make(std::move(r.layers), in.selectionMask()));
-        return;
+        out = LayersValue::make(std::move(r.layers), in.selectionMask());
+    } else {
+        const glm::quat q = glm::slerp(glm::quat(1, 0, 0, 0), glm::normalize(glm::quat_cast(r.rotation)), float(amount));
+        const LayerTarget target = layerParam(ctx);
+        auto turned = std::make_shared<const CubeMap>(rotateMap(in.linear(target)->map(), glm::mat3_cast(q)));
+        out = in.withLayer(target, turned);
     }
-    const glm::quat q = glm::slerp(glm::quat(1, 0, 0, 0), glm::normalize(glm::quat_cast(r.rotation)), float(amount));
-    const LayerTarget target = layerParam(ctx);
-    auto turned = std::make_shared<const CubeMap>(rotateMap(in.linear(target)->map(), glm::mat3_cast(q)));
-    ctx.setOutput("layers", in.withLayer(target, turned));
+    ctx.setOutput("layers", held.empty() ? out : out->holding(std::move(held)));
 }
 
 void evaluateHighlight(EvalContext& ctx) {
@@ -51,7 +55,15 @@ void evaluateHighlight(EvalContext& ctx) {
     auto scene = ctx.input<SceneValue>("scene");
     const StrokeSet strokes = strokesParam(ctx, "strokes");
     auto transport = sceneTransport(*scene, ctx);
-    output(ctx, *in, translateHighlight(in->toLayers(), *transport, strokes, layerParam(ctx), ctx.progress()));
+    // The strokes' averaged rows are kept (strokeTransport), so a change upstream or to one
+    // stroke reads only what is new.
+    const LayerTarget layer = layerParam(ctx);
+    const int m = (layer == LayerTarget::Foreground ? in->foreground() : in->background()).faceRes();
+    const int w = transport->width(), h = transport->height();
+    auto ref = strokeTransport(*transport, rasterizeGroup(strokes, "reference", w, h), m, ctx);
+    auto tgt = strokeTransport(*transport, rasterizeGroup(strokes, "target", w, h), m, ctx);
+    TranslationResult r = translateHighlight(in->toLayers(), *ref, *tgt, layer);
+    output(ctx, *in, std::move(r), {std::move(ref), std::move(tgt)});
 }
 
 void evaluateShadow(EvalContext& ctx) {

@@ -12,6 +12,7 @@
 
 #include "core/edit/selection.h"
 #include "core/edit/strokes.h"
+#include "core/edit/translate.h"
 #include "core/envmap/envmap_io.h"
 #include "core/scene/scene_loader.h"
 #include "core/transport/transport_cache.h"
@@ -323,8 +324,24 @@ TEST_F(SceneGraph, TranslateHighlightMovesTheLayerByTheAmountAsked) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(e1[c], e0[c], 1e-4f * e0[c]);  // a rotation keeps energy
     const Vec3 d0 = in->foreground().brightestDirection(), d1 = all->foreground().brightestDirection();
     EXPECT_LT(glm::dot(d0, d1), 0.999f);  // it moved
+    // The result is the one core/edit computes from the strokes in one piece.
+    const auto transport = TransportCache::openOrBuild(scene, (dir_ / "cache").string());
+    const TranslationResult direct = translateHighlight(in->toLayers(), *transport, strokesFromJson(strokes, "strokes"));
+    for (size_t k = 0; k < direct.layers.foreground.texelCount(); ++k)
+        ASSERT_EQ(all->foreground()[k], direct.layers.foreground[k]) << k;
+    // The strokes' averages are kept: a brighter map reads no rows, a moved target only its own.
+    const size_t made = ev_.resources().makeCount();
+    graph_->setParam("env", "exposure", 0.5);
+    layers("move");
+    EXPECT_EQ(ev_.resources().makeCount(), made);
+    strokes["target"][0]["radius"] = 2.5;
+    graph_->setParam("move", "strokes", JsonBlob(strokes));
+    layers("move");
+    EXPECT_EQ(ev_.resources().makeCount(), made + 1);
+    graph_->setParam("env", "exposure", 0.0);
     graph_->setParam("move", "amount", 0.0);
     auto none = layers("move");
+    in = layers("sel");
     for (size_t k = 0; k < in->foreground().texelCount(); ++k) ASSERT_EQ(none->foreground()[k], in->foreground()[k]) << k;
     for (size_t k = 0; k < in->background().texelCount(); ++k) ASSERT_EQ(none->background()[k], in->background()[k]) << k;
 }
