@@ -1,4 +1,4 @@
-# The CLI: a thin main over core/ (and nodes/ once graphs land).
+# The CLI (docs/cli.md): thin verbs over core/ and nodes/.
 file(GLOB _cli_srcs CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(envylight ${_cli_srcs})
 target_link_libraries(envylight PRIVATE envy_core envy_nodes)
