@@ -93,6 +93,15 @@ void channelScalar(const KernelArgs& a, size_t p0, size_t p1) {
 // index lane is masked to 0 during conversion — and meet a zmm of four 16-byte light
 // quads loaded by index. DRAM streams the terms; the light (384 KB at 6×64²) stays in L2.
 
+// Software prefetch of the term stream, kPrefetchBytes ahead of the loads. The hardware
+// prefetcher alone left the relight 3-4x its bandwidth bound; 4 KB ahead took the demo-size
+// relight from 14-16.5 ms to ~10 ms (2 threads, same run; 2 KB: 10-12 ms, 8 KB: 10.6-11.5
+// ms). A prefetch past the array's end is a hint and never faults.
+constexpr size_t kPrefetchBytes = 4096;
+inline void prefetchAhead(const void* at) {
+    _mm_prefetch(static_cast<const char*>(at) + kPrefetchBytes, _MM_HINT_T0);
+}
+
 #define ENVY_AVX512 __attribute__((target("avx512f,fma,f16c,avx2")))
 
 // Sums the four (r, g, b, ·) quads of a + b.
@@ -122,6 +131,7 @@ ENVY_AVX512 void sharedAvx512(const KernelArgs& a, size_t p0, size_t p1) {
         const uint64_t* tp = terms + off[p];
         const uint64_t* end = terms + off[p + 1];
         for (; tp < end; tp += 8) {  // lists are padded to 8 terms
+            prefetchAhead(tp);  // 64 bytes: one line per iteration
             const __m512 v0 =
                 _mm512_maskz_cvtph_ps(0x7777, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tp)));
             const __m512 v1 =
@@ -159,6 +169,7 @@ ENVY_AVX512 void sharedAvx512Pair(const KernelArgs& a, size_t p0, size_t p1) {
         const uint64_t* tp = terms + off[p];
         const uint64_t* end = terms + off[p + 1];
         for (; tp < end; tp += 4) {  // lists are padded to 8 terms
+            prefetchAhead(tp);
             const __m512 v = _mm512_maskz_cvtph_ps(0x7777, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tp)));
             const auto* ix = reinterpret_cast<const uint16_t*>(tp);
             const __m512 v01 = _mm512_shuffle_f32x4(v, v, _MM_SHUFFLE(1, 1, 0, 0));  // q0 q0 q1 q1
@@ -186,6 +197,7 @@ ENVY_AVX512 void channelAvx512(const KernelArgs& a, size_t p0, size_t p1) {
             __m512 sum[L];
             for (size_t l = 0; l < L; ++l) sum[l] = _mm512_setzero_ps();
             for (uint64_t k = off[list]; k < off[list + 1]; k += 16) {  // padded to 16
+                prefetchAhead(terms + k);
                 const __m512i raw = _mm512_loadu_si512(terms + k);
                 const __m512i idx = _mm512_srli_epi32(raw, 16);
                 const __m512 v = _mm512_cvtph_ps(_mm512_cvtepi32_epi16(raw));
@@ -223,6 +235,7 @@ ENVY_AVX2 void sharedAvx2(const KernelArgs& a, size_t p0, size_t p1) {
         const uint64_t* tp = terms + off[p];
         const uint64_t* end = terms + off[p + 1];
         for (; tp < end; tp += 8) {
+            prefetchAhead(tp);
             const auto* ix = reinterpret_cast<const uint16_t*>(tp);
             for (int h = 0; h < 4; ++h) {
                 const __m128i raw =
@@ -262,6 +275,7 @@ ENVY_AVX2 void channelAvx2(const KernelArgs& a, size_t p0, size_t p1) {
             __m256 sum[L];
             for (size_t l = 0; l < L; ++l) sum[l] = _mm256_setzero_ps();
             for (uint64_t k = off[list]; k < off[list + 1]; k += 8) {
+                prefetchAhead(terms + k);
                 const __m256i raw = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(terms + k));
                 const __m256i idx = _mm256_srli_epi32(raw, 16);
                 const __m128i lo = _mm_and_si128(_mm256_castsi256_si128(raw), low16);
