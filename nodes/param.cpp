@@ -55,6 +55,11 @@ glm::dquat Rotation::toQuat() const {
     return q;
 }
 
+glm::dvec3 Rotation::eulerDegrees() const {
+    if (form == Form::Euler) return eulerDeg;
+    return glm::dvec3(eulerXyzDegreesOf(Mat3(glm::mat3_cast(glm::quat(toQuat())))));
+}
+
 bool Rotation::operator==(const Rotation& o) const {
     if (form != o.form) return false;
     return form == Form::Euler ? eulerDeg == o.eulerDeg : quat == o.quat;

@@ -67,6 +67,9 @@ struct Rotation {
     static Rotation quaternion(const glm::dquat& q) { return {Form::Quaternion, glm::dvec3(0.0), q}; }
     /// The unit quaternion, with w ≥ 0 (q and −q are the same rotation).
     glm::dquat toQuat() const;
+    /// Euler angles (X, Y, Z degrees) of the rotation: as given for the Euler form,
+    /// envy::eulerXyzDegreesOf of the quaternion otherwise (single precision).
+    glm::dvec3 eulerDegrees() const;
     bool operator==(const Rotation& o) const;
 };
 

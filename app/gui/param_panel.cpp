@@ -15,6 +15,7 @@
 #include <array>
 #include <climits>
 #include <cmath>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -40,6 +41,35 @@ QDoubleSpinBox* floatBox(double min, double max) {
     b->setKeyboardTracking(false);  // one edit per Enter / focus change / arrow, not per digit
     return b;
 }
+
+/// Three spin boxes in a row; \p changed gets their values after any of them changes.
+struct Triple {
+    QWidget* widget = nullptr;
+    std::array<QDoubleSpinBox*, 3> boxes{};
+
+    Triple(double min, double max, double step, const std::function<void(glm::dvec3)>& changed) {
+        widget = new QWidget;
+        auto* h = new QHBoxLayout(widget);
+        h->setContentsMargins(0, 0, 0, 0);
+        for (auto& b : boxes) {
+            b = floatBox(min, max);
+            b->setSingleStep(step);
+            h->addWidget(b);
+        }
+        const auto all = boxes;
+        for (auto* b : boxes)
+            QObject::connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), widget, [all, changed](double) {
+                changed(glm::dvec3(all[0]->value(), all[1]->value(), all[2]->value()));
+            });
+    }
+    /// Shows \p v without sending a change.
+    static void show(const std::array<QDoubleSpinBox*, 3>& boxes, const glm::dvec3& v) {
+        for (int i = 0; i < 3; ++i) {
+            QSignalBlocker block(boxes[size_t(i)]);
+            boxes[size_t(i)]->setValue(v[i]);
+        }
+    }
+};
 
 }  // namespace
 
@@ -116,26 +146,24 @@ void ParamPanel::showNode(const std::string& id) {
                 break;
             }
             case ParamType::Color: {
-                auto* w = new QWidget;
-                auto* h = new QHBoxLayout(w);
-                h->setContentsMargins(0, 0, 0, 0);
-                std::array<QDoubleSpinBox*, 3> boxes{};
-                for (auto& b : boxes) {
-                    b = floatBox(spec.min, spec.max);
-                    h->addWidget(b);
-                }
-                for (auto* b : boxes)
-                    connect(b, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, name, boxes](double) {
-                        apply(name, glm::dvec3(boxes[0]->value(), boxes[1]->value(), boxes[2]->value()));
-                    });
-                row.set = [boxes](const ParamValue& v) {
-                    const glm::dvec3 c = std::get<glm::dvec3>(v);
-                    for (int i = 0; i < 3; ++i) {
-                        QSignalBlocker block(boxes[size_t(i)]);
-                        boxes[size_t(i)]->setValue(c[i]);
-                    }
-                };
-                row.editor = w;
+                Triple t(spec.min, spec.max, 0.01, [this, name](glm::dvec3 c) { apply(name, c); });
+                row.set = [boxes = t.boxes](const ParamValue& v) { Triple::show(boxes, std::get<glm::dvec3>(v)); };
+                row.editor = t.widget;
+                break;
+            }
+            case ParamType::Rotation: {
+                // X, Y, Z Euler degrees, applied X first (nodes/param.h); a quaternion given in
+                // the file is shown as its angles and saved as angles once edited.
+                Triple t(-360.0, 360.0, 1.0, [this, name](glm::dvec3 d) { apply(name, Rotation::euler(d)); });
+                row.set = [boxes = t.boxes](const ParamValue& v) { Triple::show(boxes, std::get<Rotation>(v).eulerDegrees()); };
+                row.editor = t.widget;
+                break;
+            }
+            case ParamType::Direction: {
+                // Any non-zero vector; nodes normalise it. A zero one is refused by the graph.
+                Triple t(-1.0, 1.0, 0.05, [this, name](glm::dvec3 d) { apply(name, d); });
+                row.set = [boxes = t.boxes](const ParamValue& v) { Triple::show(boxes, std::get<glm::dvec3>(v)); };
+                row.editor = t.widget;
                 break;
             }
             case ParamType::Path:
@@ -149,10 +177,8 @@ void ParamPanel::showNode(const std::string& id) {
                 row.editor = e;
                 break;
             }
-            case ParamType::Rotation:
-            case ParamType::Direction:
             case ParamType::Strokes: {
-                // Not editable here yet (docs/gui.md); strokes are painted on the viewer.
+                // Strokes are painted on the viewer (docs/gui.md); here, how many there are.
                 auto* l = new QLabel;
                 l->setWordWrap(true);
                 row.set = [l, spec](const ParamValue& v) { l->setText(summarizeParam(spec, v)); };

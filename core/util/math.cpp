@@ -1,5 +1,6 @@
 #include "core/util/math.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace envy {
@@ -14,6 +15,22 @@ Mat3 eulerXyzDegrees(const Vec3& degrees) {
     const Mat3 ry(cy, 0, -sy, 0, 1, 0, sy, 0, cy);
     const Mat3 rz(cz, sz, 0, -sz, cz, 0, 0, 0, 1);
     return rz * ry * rx;
+}
+
+Vec3 eulerXyzDegreesOf(const Mat3& r) {
+    // R = Rz·Ry·Rx has row 2 = (−sy, sx·cy, cx·cy) and column 0 = (cy·cz, cy·sz, −sy);
+    // glm indexes r[column][row]. y from atan2 (not asin), which stays accurate near ±90°.
+    const float cy = std::hypot(r[0][0], r[0][1]);
+    const float y = std::atan2(-r[0][2], cy);
+    float x, z;
+    if (cy > 1e-6f) {
+        x = std::atan2(r[1][2], r[2][2]);
+        z = std::atan2(r[0][1], r[0][0]);
+    } else {  // cy = 0: only x ± z is defined; take z = 0, then R's (1,1) = cx, (1,2) = −sx
+        x = std::atan2(-r[2][1], r[1][1]);
+        z = 0.0f;
+    }
+    return glm::degrees(Vec3(x, y, z));
 }
 
 Quat minimalRotation(const Vec3& from, const Vec3& to) {

@@ -25,6 +25,9 @@ inline float average(const Rgb& c) { return (c.r + c.g + c.b) * (1.0f / 3.0f); }
 /// Rotation from XYZ Euler angles in degrees, applied X first, then Y, then Z
 /// (so R = Rz · Ry · Rx), as the scene format's "rotate_deg" and `--rotate-deg`.
 Mat3 eulerXyzDegrees(const Vec3& degrees);
+/// Angles that eulerXyzDegrees turns into \p rotation: y in [−90, 90], x and z in
+/// (−180, 180]; at y = ±90 (gimbal lock) z is 0.
+Vec3 eulerXyzDegreesOf(const Mat3& rotation);
 
 /// The minimal rotation taking unit vector \p from onto unit vector \p to.
 Quat minimalRotation(const Vec3& from, const Vec3& to);

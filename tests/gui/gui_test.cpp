@@ -180,6 +180,47 @@ TEST_F(GuiTest, EditingAFloatThroughItsWidgetChangesTheGraphAndARefusalReverts) 
     EXPECT_EQ(box->value(), 2.5);
 }
 
+/// The three spin boxes of a triple editor (colour, rotation, direction), in order.
+std::vector<QDoubleSpinBox*> tripleBoxes(QWidget* editor) {
+    std::vector<QDoubleSpinBox*> boxes;
+    if (editor)
+        for (auto* b : editor->findChildren<QDoubleSpinBox*>(QString(), Qt::FindDirectChildrenOnly)) boxes.push_back(b);
+    return boxes;
+}
+
+TEST_F(GuiTest, RotationAndDirectionEditorsSetTheGraphsValues) {
+    w_->document().select("env");
+    auto rot = tripleBoxes(w_->paramPanel().editor("rotation"));
+    ASSERT_EQ(rot.size(), 3u);
+    rot[1]->setValue(90.0);
+    EXPECT_EQ(std::get<Rotation>(graph().data().findNode("env")->param("rotation").constant()), Rotation::euler({0, 90, 0}));
+    // A rotation the file gave as a quaternion shows as its Euler angles.
+    graph().setParam("env", "rotation", Rotation::quaternion(glm::angleAxis(glm::radians(-30.0), glm::dvec3(1, 0, 0))));
+    rot = tripleBoxes(w_->paramPanel().editor("rotation"));
+    ASSERT_EQ(rot.size(), 3u);
+    EXPECT_NEAR(rot[0]->value(), -30.0, 1e-3);
+    EXPECT_NEAR(rot[1]->value(), 0.0, 1e-3);
+
+    graph().addNode("envy.Sharpen", "sharp");
+    w_->document().select("sharp");
+    auto dir = tripleBoxes(w_->paramPanel().editor("direction"));
+    ASSERT_EQ(dir.size(), 3u);
+    EXPECT_EQ(dir[1]->value(), 1.0);  // the default (0, 1, 0)
+    auto direction = [&] { return glm::normalize(std::get<glm::dvec3>(graph().data().findNode("sharp")->param("direction").constant())); };
+    dir[0]->setValue(0.5);
+    EXPECT_NEAR(glm::distance(direction(), glm::normalize(glm::dvec3(0.5, 1, 0))), 0, 1e-9);
+    // A zero direction is refused and the boxes show the graph's value again.
+    QString said;
+    QObject::connect(&w_->paramPanel(), &ParamPanel::message, [&](const QString& m) { said = m; });
+    dir[0]->setValue(0.0);  // (0, 1, 0): accepted
+    dir[1]->setValue(0.0);  // (0, 0, 0): refused
+    EXPECT_TRUE(said.contains("sharp")) << said.toStdString();
+    EXPECT_NEAR(glm::distance(direction(), glm::dvec3(0, 1, 0)), 0, 1e-9);
+    dir = tripleBoxes(w_->paramPanel().editor("direction"));
+    ASSERT_EQ(dir.size(), 3u);
+    EXPECT_GT(dir[1]->value(), 0.5);  // the graph's value again, not the refused 0
+}
+
 TEST_F(GuiTest, AKeyframedParameterGetsAKeyOnTheCurrentFrame) {
     graph().setParam("env", "exposure", Param::animated({{1, 0.0, Interp::Linear}, {3, 1.0, Interp::Linear}}));
     w_->document().setFrame(2);

@@ -124,6 +124,16 @@ double angleBetween(const glm::dquat& a, const glm::dquat& b) {
     return 2 * std::acos(std::min(1.0, std::abs(glm::dot(glm::normalize(a), glm::normalize(b)))));
 }
 
+TEST(Rotation, EulerDegreesOfEitherForm) {
+    EXPECT_EQ(Rotation::euler({10, 20, 30}).eulerDegrees(), glm::dvec3(10, 20, 30));
+    // A quaternion form: 90° about Y, and one made from Euler angles, read back as those.
+    const glm::dvec3 y90 = Rotation::quaternion(glm::angleAxis(glm::radians(90.0), glm::dvec3(0, 1, 0))).eulerDegrees();
+    EXPECT_NEAR(glm::distance(y90, glm::dvec3(0, 90, 0)), 0, 1e-3);
+    const glm::dvec3 a(-35, 40, 120);
+    const glm::dvec3 back = Rotation::quaternion(Rotation::euler(a).toQuat()).eulerDegrees();
+    EXPECT_NEAR(glm::distance(back, a), 0, 1e-3);
+}
+
 TEST(Keyframes, RotationsSlerpAtConstantAngularSpeed) {
     const ParamSpec s = specOf(ParamType::Rotation, Rotation());
     const Param p = Param::animated({{0, Rotation::euler({0, 0, 0}), Interp::Linear}, {10, Rotation::euler({0, 120, 0}), Interp::Linear}});

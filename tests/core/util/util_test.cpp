@@ -45,6 +45,22 @@ TEST(Math, EulerAnglesApplyXThenYThenZ) {
     EXPECT_NEAR(glm::distance(rxz * Vec3(1, 0, 0), Vec3(0, 1, 0)), 0, 1e-6);
 }
 
+TEST(Math, EulerAnglesOfARotationGiveItBack) {
+    // Random angles within the canonical ranges come back as they were; any angles give a
+    // matrix-identical rotation, also at gimbal lock.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int i = 0; i < 200; ++i) {
+        const Vec3 a(179 * u(rng), 89 * u(rng), 179 * u(rng));
+        const Vec3 back = eulerXyzDegreesOf(eulerXyzDegrees(a));
+        EXPECT_NEAR(glm::distance(back, a), 0, 2e-3) << a.x << " " << a.y << " " << a.z;
+    }
+    for (const Vec3& a : {Vec3(30, 90, 40), Vec3(-20, -90, 10), Vec3(200, 120, -300), Vec3(0, 0, 180)}) {
+        const Mat3 r = eulerXyzDegrees(a), back = eulerXyzDegrees(eulerXyzDegreesOf(r));
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(glm::distance(back[c], r[c]), 0, 1e-4) << a.x << " " << a.y << " " << a.z;
+    }
+}
+
 TEST(Math, MinimalRotationAlignsAndIsMinimal) {
     std::mt19937 rng(7);
     std::normal_distribution<float> g;
