@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -10,6 +11,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
+#include <QSignalBlocker>
 #include <QSlider>
 #include <QSpinBox>
 #include <QSplitter>
@@ -151,6 +153,8 @@ void MainWindow::buildToolBars() {
     strokes->addAction("Clear strokes", this, [this] { clearStrokes(); });
     strokes->addAction("View", this, [this] { viewSelected(); })->setToolTip("show the selected node's image when nothing with an image is selected (V)");
 
+    buildDisplayBar();
+
     QToolBar* time = new QToolBar("Frames");
     time->setObjectName("frames");
     addToolBar(Qt::BottomToolBarArea, time);
@@ -161,6 +165,65 @@ void MainWindow::buildToolBars() {
     time->addWidget(frameBox_);
     connect(frameSlider_, &QSlider::valueChanged, this, [this](int f) { doc_->setFrame(f); });
     connect(frameBox_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int f) { doc_->setFrame(f); });
+}
+
+void MainWindow::buildDisplayBar() {
+    // The viewer's colour management (docs/color-management.md): what a compositor's viewer
+    // offers over the OCIO config — an exposure in stops and the display and view.
+    QToolBar* bar = addToolBar("Display");
+    bar->setObjectName("display");
+    bar->addWidget(new QLabel(" Exposure "));
+    exposure_ = new QDoubleSpinBox;
+    exposure_->setRange(-20, 20);
+    exposure_->setSingleStep(0.25);
+    exposure_->setDecimals(2);
+    exposure_->setSuffix(" stops");
+    exposure_->setKeyboardTracking(false);
+    exposure_->setToolTip("the image is multiplied by 2^exposure before the display transform");
+    bar->addWidget(exposure_);
+    bar->addWidget(new QLabel(" Display "));
+    display_ = new QComboBox;
+    for (const std::string& d : preview_->displays()) display_->addItem(qs(d));
+    display_->setCurrentText(qs(preview_->display()));
+    bar->addWidget(display_);
+    bar->addWidget(new QLabel(" View "));
+    view_ = new QComboBox;
+    bar->addWidget(view_);
+    fillViews();
+    connect(exposure_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double) { applyDisplay(); });
+    connect(display_, qOverload<int>(&QComboBox::activated), this, [this](int) {
+        fillViews();
+        applyDisplay();
+    });
+    connect(view_, qOverload<int>(&QComboBox::activated), this, [this](int) { applyDisplay(); });
+}
+
+void MainWindow::fillViews() {
+    const QSignalBlocker block(view_);
+    const QString keep = view_->currentText();
+    view_->clear();
+    for (const std::string& v : preview_->views(display_->currentText().toStdString())) view_->addItem(qs(v));
+    // The chosen view if this display has it, else the display's default (the first).
+    if (view_->findText(keep) >= 0) view_->setCurrentText(keep);
+    else if (view_->findText(qs(preview_->view())) >= 0 && display_->currentText() == qs(preview_->display()))
+        view_->setCurrentText(qs(preview_->view()));
+}
+
+void MainWindow::applyDisplay() {
+    DisplaySettings s = preview_->displaySettings();
+    s.exposure = float(exposure_->value());
+    s.display = display_->currentText().toStdString();
+    s.view = view_->currentText().toStdString();
+    if (const QString why = preview_->setDisplay(s); !why.isEmpty()) {
+        status(why);  // the old settings stay; the controls show them again
+        const DisplaySettings& old = preview_->displaySettings();
+        const QSignalBlocker b1(exposure_), b2(display_);
+        exposure_->setValue(old.exposure);
+        display_->setCurrentText(qs(preview_->display()));
+        fillViews();
+        return;
+    }
+    updatePreview();  // the evaluator has the image cached: only the display changes
 }
 
 void MainWindow::updateFrameRange() {

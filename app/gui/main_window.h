@@ -10,6 +10,7 @@
 
 #include "app/gui/preview.h"
 
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QSlider;
@@ -41,6 +42,10 @@ public:
     Viewer& viewer() { return *viewer_; }
     Preview& preview() { return *preview_; }
     QDoubleSpinBox& brushRadius() { return *radius_; }
+    /// The viewer's colour controls: exposure in stops, OCIO display and view.
+    QDoubleSpinBox& viewerExposure() { return *exposure_; }
+    QComboBox& viewerDisplay() { return *display_; }
+    QComboBox& viewerView() { return *view_; }
     /// The last error shown in a message box or over the viewer ("" if none yet).
     const QString& lastError() const { return lastError_; }
     /// Milliseconds of the last evaluation shown (−1 before the first).
@@ -61,6 +66,11 @@ protected:
 private:
     void buildMenus();
     void buildToolBars();
+    void buildDisplayBar();
+    /// Fills the view box with the views of the chosen display.
+    void fillViews();
+    /// Applies the display controls to the viewer and shows the current image through them.
+    void applyDisplay();
     void updateTitle();
     void updateFrameRange();
     void scheduleUpdate();
@@ -85,6 +95,9 @@ private:
     QSlider* frameSlider_;
     QSpinBox* frameBox_;
     QDoubleSpinBox* radius_;
+    QDoubleSpinBox* exposure_;
+    QComboBox* display_;
+    QComboBox* view_;
     QLabel* evalLabel_;
     QTimer updateTimer_;
     QString lastError_;

@@ -21,7 +21,7 @@ QImage toDisplayImage(const ImageRgb& image, const DisplayTransform& display) {
 
 Preview::Preview(QObject* parent) : QObject(parent) {
     try {
-        display_.emplace(DisplaySettings{});
+        display_ = std::make_shared<const DisplayTransform>(settings_);
     } catch (const std::exception& e) {
         // Evaluation still runs (and errors still show); only images cannot be displayed.
         displayError_ = QString::fromStdString(std::string("display transform: ") + e.what());
@@ -49,11 +49,11 @@ void Preview::onResult(const PreviewResult& r) {
     } else if (auto img = valueAs<ImageValue>(r.value); !img) {
         u.error = QString("node '%1': output '%2' is not an image").arg(u.node, QString::fromStdString(r.output));
         u.errorNode = u.node;
-    } else if (!display_) {
+    } else if (auto display = currentDisplay(); !display) {
         u.error = displayError_;
     } else {
         try {
-            u.image = toDisplayImage(img->image(), *display_);
+            u.image = toDisplayImage(img->image(), *display);
         } catch (const std::exception& e) {
             u.error = QString::fromStdString(std::string("display transform: ") + e.what());
         }
@@ -61,6 +61,48 @@ void Preview::onResult(const PreviewResult& r) {
     // The queued call is dropped if this object is gone by then (~Preview joins the worker
     // first, so no call is posted after it).
     QMetaObject::invokeMethod(this, [this, u] { deliver(u); }, Qt::QueuedConnection);
+}
+
+std::shared_ptr<const DisplayTransform> Preview::currentDisplay() const {
+    std::lock_guard lock(displayMutex_);
+    return display_;
+}
+
+QString Preview::setDisplay(const DisplaySettings& settings) {
+    try {
+        auto next = std::make_shared<const DisplayTransform>(settings);
+        std::lock_guard lock(displayMutex_);
+        display_ = std::move(next);
+        settings_ = settings;
+        return {};
+    } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+    }
+}
+
+std::vector<std::string> Preview::displays() const {
+    auto d = currentDisplay();
+    return d ? d->displays() : std::vector<std::string>{};
+}
+
+std::vector<std::string> Preview::views(const std::string& display) const {
+    auto d = currentDisplay();
+    if (!d) return {};
+    try {
+        return d->views(display);
+    } catch (const std::exception&) {
+        return {};
+    }
+}
+
+std::string Preview::display() const {
+    auto d = currentDisplay();
+    return d ? d->display() : std::string();
+}
+
+std::string Preview::view() const {
+    auto d = currentDisplay();
+    return d ? d->view() : std::string();
 }
 
 void Preview::deliver(const PreviewUpdate& u) {

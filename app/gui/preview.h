@@ -7,8 +7,9 @@
 #include <QString>
 
 #include <memory>
-#include <optional>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "core/image/ocio_display.h"
 #include "nodes/evaluator.h"
@@ -42,6 +43,18 @@ public:
     bool busy() const { return session_->busy(); }
     nodes::Evaluator& evaluator() { return evaluator_; }
 
+    /// Shows images through \p settings from now on (the next result; request again to
+    /// re-show the current one, which the evaluator then finds cached). Returns "" or, if the
+    /// settings are refused (unknown display or view, no config), why; the old ones stay.
+    QString setDisplay(const DisplaySettings& settings);
+    const DisplaySettings& displaySettings() const { return settings_; }
+    /// The current config's displays and the views of \p display (empty without a config).
+    std::vector<std::string> displays() const;
+    std::vector<std::string> views(const std::string& display) const;
+    /// The resolved display and view names ("" without a config).
+    std::string display() const;
+    std::string view() const;
+
 signals:
     /// A result not older than the one shown before it.
     void updated(const envy::gui::PreviewUpdate& update);
@@ -50,8 +63,12 @@ private:
     void onResult(const nodes::PreviewResult& r);  // worker thread
     void deliver(const PreviewUpdate& u);          // GUI thread
 
+    std::shared_ptr<const DisplayTransform> currentDisplay() const;
+
     nodes::Evaluator evaluator_;
-    std::optional<DisplayTransform> display_;
+    mutable std::mutex displayMutex_;  // display_ is read on the worker, replaced on the GUI thread
+    std::shared_ptr<const DisplayTransform> display_;
+    DisplaySettings settings_;
     QString displayError_;  ///< why there is no display transform (no OCIO config)
     uint64_t shownRevision_ = 0;
     std::unique_ptr<nodes::PreviewSession> session_;  // last: stops before the rest goes

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QGraphicsSceneMouseEvent>
@@ -247,6 +248,37 @@ TEST_F(GuiTest, TheViewerShowsTheRenderAsAnIndependentEvaluationGivesIt) {
     // Not a flat picture: the lit sphere and ground differ from each other.
     EXPECT_NE(shown.pixel(12, 8), shown.pixel(1, 23));
     EXPECT_GE(w_->lastEvalMs(), 0.0);
+}
+
+TEST_F(GuiTest, TheViewersExposureAndViewReShowTheImageThroughThem) {
+    ASSERT_TRUE(waitForImage()) << w_->viewer().error().toStdString();
+    const QImage before = w_->viewer().image();
+    Evaluator ev;
+    auto img = valueAs<ImageValue>(ev.evaluate(graph().data(), "render", "image", 1));
+    ASSERT_TRUE(img);
+    // One stop up: the image shown is the render through the display transform at +1.
+    const uint64_t evaluations = w_->preview().evaluator().stats().evaluations;
+    w_->viewerExposure().setValue(1.0);
+    DisplaySettings plus1;
+    plus1.exposure = 1.0f;
+    const QImage expected = toDisplayImage(img->image(), DisplayTransform(plus1));
+    ASSERT_NE(expected, before);
+    ASSERT_TRUE(waitFor([&] { return w_->viewer().image() == expected; })) << "the viewer did not show the +1 stop image";
+    EXPECT_EQ(w_->preview().evaluator().stats().evaluations, evaluations) << "no node re-ran: only the display changed";
+    EXPECT_GT(qGray(w_->viewer().image().pixel(12, 8)), qGray(before.pixel(12, 8)));
+    // Another view of the display, if the config has one, shows the image through it.
+    QComboBox& view = w_->viewerView();
+    ASSERT_GT(view.count(), 0);
+    if (view.count() > 1) {
+        const int other = view.currentIndex() == 0 ? 1 : 0;
+        view.setCurrentIndex(other);
+        emit view.activated(other);
+        DisplaySettings s = plus1;
+        s.display = w_->viewerDisplay().currentText().toStdString();
+        s.view = view.itemText(other).toStdString();
+        const QImage throughView = toDisplayImage(img->image(), DisplayTransform(s));
+        ASSERT_TRUE(waitFor([&] { return w_->viewer().image() == throughView; })) << s.view;
+    }
 }
 
 TEST_F(GuiTest, APaintedStrokeSetsTheSelectsStrokesInImagePixels) {
