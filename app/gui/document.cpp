@@ -112,7 +112,31 @@ void Document::frameRangeChanged(const Graph&) {
     touched();
 }
 
+bool Document::undo() {
+    restoring_ = true;
+    const bool done = history_.undo();
+    restoring_ = false;
+    return done;
+}
+
+bool Document::redo() {
+    restoring_ = true;
+    const bool done = history_.redo();
+    restoring_ = false;
+    return done;
+}
+
 void Document::graphReset(const Graph&) {
+    if (restoring_) {
+        // An undo or redo: the same document, so the frame and the selection stay.
+        if (!selected_.empty() && !graph_.data().findNode(selected_)) select("");
+        setFrame(frame_);  // clamped to a range the step may have changed
+        emit nodesChanged();
+        emit framesChanged();
+        emit selectionChanged();
+        touched();
+        return;
+    }
     resetState();
     emit nodesChanged();
     emit framesChanged();

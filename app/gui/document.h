@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "nodes/graph.h"
+#include "nodes/undo_history.h"
 
 namespace envy::gui {
 
@@ -30,6 +31,14 @@ public:
     /// Loads \p path; throws envy::Error (GraphFileError: every problem with file:line:col and
     /// node id) and leaves the current graph as it was.
     void open(const std::string& path);
+    /// Undo and redo (nodes/undo_history.h): each closed step is one user action. The window
+    /// closes a step once per turn of its event loop. Frame and selection stay where they
+    /// are (the selection is dropped if its node is gone).
+    bool undo();
+    bool redo();
+    void closeUndoStep() { history_.closeStep(); }
+    bool canUndo() const { return history_.canUndo(); }
+    bool canRedo() const { return history_.canRedo(); }
     /// Saves to \p path (atomic); throws envy::Error on failure.
     void save(const std::string& path);
 
@@ -75,6 +84,8 @@ private:
     void resetState();
 
     nodes::Graph graph_;
+    nodes::UndoHistory history_{graph_};  // after graph_: it watches it
+    bool restoring_ = false;              // an undo or redo is replacing the content
     std::string path_;
     uint64_t savedRevision_ = 0;
     int frame_ = 1;

@@ -74,7 +74,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 
     updateTimer_.setSingleShot(true);
     updateTimer_.setInterval(0);
-    connect(&updateTimer_, &QTimer::timeout, this, [this] { updatePreview(); });
+    connect(&updateTimer_, &QTimer::timeout, this, [this] {
+        doc_->closeUndoStep();  // what this turn of the event loop changed is one undo step
+        updatePreview();
+    });
     connect(doc_, &Document::graphChanged, this, [this] {
         params_->refresh();
         scheduleUpdate();
@@ -125,6 +128,14 @@ void MainWindow::buildMenus() {
     file->addSeparator();
     file->addAction("&Quit", this, [this] { close(); }, QKeySequence::Quit);
 
+    QMenu* edit = menuBar()->addMenu("&Edit");
+    undo_ = edit->addAction("&Undo", this, [this] { undo(); }, QKeySequence::Undo);
+    redo_ = edit->addAction("&Redo", this, [this] { redo(); }, QKeySequence::Redo);
+    connect(edit, &QMenu::aboutToShow, this, [this] {
+        undo_->setEnabled(doc_->canUndo());
+        redo_->setEnabled(doc_->canRedo());
+    });
+
     QMenu* node = menuBar()->addMenu("&Node");
     node->addAction("&View selected", this, [this] { viewSelected(); }, QKeySequence(Qt::Key_V));
     // Delete and Backspace act only in the node graph, so they never remove a node while
@@ -136,6 +147,14 @@ void MainWindow::buildMenus() {
     graphView_->addAction(del);
     node->addAction(del);
     node->addAction("&Clear strokes", this, [this] { clearStrokes(); });
+}
+
+void MainWindow::undo() {
+    if (!doc_->undo()) status("Nothing to undo");
+}
+
+void MainWindow::redo() {
+    if (!doc_->redo()) status("Nothing to redo");
 }
 
 void MainWindow::buildToolBars() {

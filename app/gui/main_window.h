@@ -10,6 +10,7 @@
 
 #include "app/gui/preview.h"
 
+class QAction;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -59,6 +60,9 @@ public:
     void clearStrokes();
     /// Makes the selected node the viewed one (V).
     void viewSelected();
+    /// Edit → Undo / Redo (Ctrl+Z, Ctrl+Shift+Z): one step per user action.
+    void undo();
+    void redo();
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -95,6 +99,8 @@ private:
     QSlider* frameSlider_;
     QSpinBox* frameBox_;
     QDoubleSpinBox* radius_;
+    QAction* undo_;
+    QAction* redo_;
     QDoubleSpinBox* exposure_;
     QComboBox* display_;
     QComboBox* view_;

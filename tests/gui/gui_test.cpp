@@ -222,6 +222,33 @@ TEST_F(GuiTest, RotationAndDirectionEditorsSetTheGraphsValues) {
     EXPECT_GT(dir[1]->value(), 0.5);  // the graph's value again, not the refused 0
 }
 
+TEST_F(GuiTest, UndoAndRedoTakeBackOneUserActionEach) {
+    auto eps = [&] { return std::get<double>(graph().data().findNode("sel")->param("eps_scale").constant()); };
+    const double before = eps();
+    w_->document().select("sel");
+    auto* box = qobject_cast<QDoubleSpinBox*>(w_->paramPanel().editor("eps_scale"));
+    ASSERT_TRUE(box);
+    box->setValue(before + 1.5);
+    QApplication::processEvents();  // the turn of the event loop closes the step
+    graph().removeNode("render");   // connections first, then the node: one action
+    QApplication::processEvents();
+    ASSERT_FALSE(graph().data().findNode("render"));
+
+    w_->undo();
+    ASSERT_TRUE(graph().data().findNode("render"));
+    EXPECT_EQ(graph().data().sourceOf({"render", "scene"})->str(), "scene.scene");
+    EXPECT_EQ(eps(), before + 1.5);
+    EXPECT_EQ(w_->document().selected(), "sel");  // the selection stays
+    w_->undo();
+    EXPECT_EQ(eps(), before);
+    box = qobject_cast<QDoubleSpinBox*>(w_->paramPanel().editor("eps_scale"));
+    ASSERT_TRUE(box);
+    EXPECT_EQ(box->value(), before);  // the panel shows the restored value
+    w_->redo();
+    EXPECT_EQ(eps(), before + 1.5);
+    EXPECT_TRUE(waitForImage()) << w_->viewer().error().toStdString();  // and the viewer follows
+}
+
 TEST_F(GuiTest, AKeyframedParameterGetsAKeyOnTheCurrentFrame) {
     graph().setParam("env", "exposure", Param::animated({{1, 0.0, Interp::Linear}, {3, 1.0, Interp::Linear}}));
     w_->document().setFrame(2);
