@@ -3,7 +3,6 @@
 #include <cstring>
 #include <vector>
 
-#include "core/util/heap_reserve.h"
 #include "nodes/value.h"
 
 namespace envy::gui {
@@ -106,7 +105,6 @@ std::string Preview::view() const {
 }
 
 void Preview::deliver(const PreviewUpdate& u) {
-    HeapReserve::poke();  // refill the touched headroom while the user looks
     if (u.revision < shownRevision_) return;  // an older graph than the one on screen
     shownRevision_ = u.revision;
     emit updated(u);

@@ -93,24 +93,10 @@ RecentReads& recentReads() {
 }
 
 /// The file's description, read once and shared by every frame evaluated while a scene made
-/// from it is alive (the evaluator's store is weak; each scene holds its description). A new
-/// stamp of the scene file, or a mesh changed on disk, reads the file again.
-std::shared_ptr<const SceneDescription> description(SharedResources& resources, const std::string& file) {
-    const FileStamp stamp = FileStamp::of(file);
-    Hasher h;
-    h.str("envy.Scene/description").str(file).pod(stamp.size).pod(stamp.modified);
-    auto read = [&] { return recentReads().read(file, RecentReads::For::Evaluation); };
-    auto d = resources.acquire<SceneDescription>(h.digest(), read);
-    if (d->filesChanged()) {
-        // A mesh changed since (the scene file did not: it is in the key). Key the new read by
-        // the stamps now, so the frames that follow share it too.
-        for (const FileStamp& input : d->inputs()) {
-            const FileStamp now = FileStamp::of(input.path);
-            h.pod(now.size).pod(now.modified);
-        }
-        d = resources.acquire<SceneDescription>(h.digest(), read);
-    }
-    return d;
+/// from it is alive (each scene holds its description; RecentReads holds it only weakly). A
+/// new stamp of the scene file, or a mesh changed on disk, reads the file again.
+std::shared_ptr<const SceneDescription> description(const std::string& file) {
+    return recentReads().read(file, RecentReads::For::Evaluation);
 }
 
 /// What the cache key needs of a scene file, read once per file stamp for the process (a
@@ -164,7 +150,7 @@ std::vector<std::string> meshesOf(const std::string& file) {
 void evaluate(EvalContext& ctx) {
     const std::string& file = ctx.getPath("file");
     if (file.empty()) throw Error("parameter 'file' names no scene file");
-    auto scene = std::make_shared<const Scene>(description(ctx.resources(), file)->at(ctx.frame()));
+    auto scene = std::make_shared<const Scene>(description(file)->at(ctx.frame()));
     const uint64_t hash = scene->contentHash();
     // One store per scene content: two Scene nodes reading the same scene (or the same file
     // re-read after an unrelated edit, or two frames where nothing moved) share its transport.

@@ -108,6 +108,7 @@ TEST_F(SceneAnimation, TheSceneNodeKeysOnlyTheFramesTheFileTellsApart) {
 
 TEST_F(SceneAnimation, AStaticFileGivesTheSameSceneAndStoreAtEveryFrame) {
     auto g = graph("still.scene.json");
+    const size_t reads = sceneDescriptionReads();
     auto s1 = scene(*g, 1), s2 = scene(*g, 2), s9 = scene(*g, 9);
     EXPECT_EQ(s1->contentHash(), s2->contentHash());
     EXPECT_EQ(s1->contentHash(), s9->contentHash());
@@ -116,12 +117,14 @@ TEST_F(SceneAnimation, AStaticFileGivesTheSameSceneAndStoreAtEveryFrame) {
     EXPECT_EQ(&s1->resources(), &s9->resources());
     // The file was read once: one description, one store.
     EXPECT_EQ(s1->scene().description, s9->scene().description);
-    EXPECT_EQ(ev_.resources().makeCount(), 2u);
+    EXPECT_EQ(sceneDescriptionReads(), reads + 1);
+    EXPECT_EQ(ev_.resources().makeCount(), 1u);
     EXPECT_EQ(s9, s1) << "one value for every frame of a static file";
 }
 
 TEST_F(SceneAnimation, AnAnimatedFileGivesEachFrameItsOwnScene) {
     auto g = graph("hop.scene.json");
+    const size_t reads = sceneDescriptionReads();
     auto s0 = scene(*g, 0), s1 = scene(*g, 1), s2 = scene(*g, 2), s3 = scene(*g, 3), s4 = scene(*g, 4);
     EXPECT_NE(s1->contentHash(), s2->contentHash());
     EXPECT_NE(s2->contentHash(), s3->contentHash());
@@ -133,10 +136,11 @@ TEST_F(SceneAnimation, AnAnimatedFileGivesEachFrameItsOwnScene) {
     // The ball moved by the interpolated amount: halfway at frame 2.
     const Bounds b1 = s1->scene().bounds(), b2 = s2->scene().bounds();
     EXPECT_NEAR(b2.hi.y - b1.hi.y, 0.3f, 1e-5f);
-    // One description for all frames; stores for frames 1, 2, 3.
+    // One description for all frames, read once; stores for frames 1, 2, 3.
     EXPECT_EQ(s1->scene().description, s3->scene().description);
     EXPECT_TRUE(s1->scene().description->animated());
-    EXPECT_EQ(ev_.resources().makeCount(), 4u);
+    EXPECT_EQ(sceneDescriptionReads(), reads + 1);
+    EXPECT_EQ(ev_.resources().makeCount(), 3u);
 }
 
 TEST_F(SceneAnimation, AStaticSceneSharesOneTransportOverFramesAnAnimatedOneHasOnePerFrame) {
