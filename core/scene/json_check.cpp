@@ -1,6 +1,8 @@
 #include "core/scene/json_check.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cfloat>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -51,6 +53,41 @@ std::string lineColumnOf(const std::string& file, const std::string& text, size_
             lineStart = i + 1;
         }
     return file + ":" + std::to_string(line) + ":" + std::to_string(byte - lineStart + 1);
+}
+
+nlohmann::json parseJsonText(const std::string& file, const std::string& text, const std::string& prefix,
+                             bool comments) {
+    try {
+        return nlohmann::json::parse(text, nullptr, true, comments);
+    } catch (const nlohmann::json::parse_error& e) {
+        // nlohmann says "[json.exception.parse_error.101] parse error at line L, column C:
+        // syntax error while parsing …"; keep the cause, put our own file:line:col first
+        // (e.byte counts the bytes read, the offending one included).
+        std::string msg = e.what();
+        if (size_t p = msg.find("parse error"); p != std::string::npos)
+            if (size_t colon = msg.find(": ", p); colon != std::string::npos) msg = msg.substr(colon + 2);
+        throw Error(lineColumnOf(file, text, e.byte > 0 ? size_t(e.byte) - 1 : 0), prefix + msg);
+    } catch (const nlohmann::json::out_of_range& e) {
+        // "number overflow parsing '1e400'" (id 406) carries the literal but no position:
+        // the literal's first occurrence as a whole token is where it is.
+        std::string msg = e.what();
+        const size_t q = msg.find('\'');
+        const size_t q2 = q == std::string::npos ? q : msg.find('\'', q + 1);
+        if (e.id == 406 && q2 != std::string::npos) {
+            const std::string literal = msg.substr(q + 1, q2 - q - 1);
+            size_t at = 0;
+            auto isNumberChar = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-'; };
+            while ((at = text.find(literal, at)) != std::string::npos) {
+                const bool startsToken = at == 0 || !isNumberChar(text[at - 1]);
+                const size_t end = at + literal.size();
+                if (startsToken && (end == text.size() || !isNumberChar(text[end]))) break;
+                ++at;
+            }
+            throw Error(at == std::string::npos ? file : lineColumnOf(file, text, at),
+                        prefix + "the number " + literal + " is beyond the range of a double (±1.8e308)");
+        }
+        throw Error(file, prefix + msg);
+    }
 }
 
 std::string formatNumber(double v) {
@@ -148,6 +185,14 @@ double JsonField::asNumber() const {
     return d;
 }
 
+float JsonField::asFloat() const {
+    const double d = asNumber();
+    if (std::abs(d) > double(FLT_MAX))
+        fail(formatNumber(d) + " is too large: values are used in single precision, which holds up to ±" +
+             formatNumber(double(FLT_MAX)));
+    return float(d);
+}
+
 long long JsonField::asInteger() const {
     if (v_.is_number_integer()) return v_.get<long long>();
     if (v_.is_number_float()) {
@@ -166,12 +211,12 @@ Vec3 JsonField::asVec3() const {
     if (!v_.is_array() || v_.size() != 3)
         fail("expected an array of three numbers, found " + describeJson(v_));
     Vec3 r;
-    for (int i = 0; i < 3; ++i) r[i] = float(at(size_t(i)).asNumber());
+    for (int i = 0; i < 3; ++i) r[i] = at(size_t(i)).asFloat();
     return r;
 }
 
 Vec3 JsonField::asScalarOrVec3() const {
-    if (v_.is_number()) return Vec3(float(v_.get<double>()));
+    if (v_.is_number()) return Vec3(asFloat());
     if (!v_.is_array() || v_.size() != 3)
         fail("expected a number or an array of three numbers, found " + describeJson(v_));
     return asVec3();

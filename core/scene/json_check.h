@@ -31,6 +31,13 @@ std::string lineColumnOf(const std::string& file, const std::string& text, size_
 /// names starts; nullopt if the document has no such value.
 std::optional<size_t> jsonPointerOffset(std::string_view text, std::string_view pointer);
 
+/// Parses \p text, the contents of \p file, and throws envy::Error("FILE:LINE:COL", PREFIX +
+/// cause) on a syntax error or on a number beyond a double's range (1e400), instead of
+/// nlohmann's internal tag ("[json.exception.out_of_range.406] …") without a place.
+/// \p comments allows // and /* */ comments.
+nlohmann::json parseJsonText(const std::string& file, const std::string& text, const std::string& prefix = "",
+                             bool comments = false);
+
 /// A JSON value together with where it is: the file and its JSON pointer ("" = root), and,
 /// when the document's text is known, the line and column its failures report.
 class JsonField {
@@ -68,10 +75,14 @@ public:
 
     std::string asString() const;
     double asNumber() const;
+    /// A number as the single-precision float it is used as: fails if it is beyond
+    /// ±3.40282e+38, where it would become infinite (a finite double such as 1e39 is not a
+    /// finite float).
+    float asFloat() const;
     /// An integer (a float with an integral value such as 256.0 is accepted).
     long long asInteger() const;
     bool asBool() const;
-    /// A three-number array.
+    /// A three-number array (single precision, as asFloat()).
     Vec3 asVec3() const;
     /// A number (all three components equal) or a three-number array.
     Vec3 asScalarOrVec3() const;

@@ -1,17 +1,18 @@
-// Mesh readers: our own OFF parser (VTK has none) and VTK's PLY, OBJ and STL readers.
+// Mesh readers: readMesh()'s dispatch by extension, our own OFF parser (VTK has none) and
+// VTK's OBJ reader. PLY and STL have our own readers too (mesh_ply.cpp, mesh_stl.cpp):
+// VTK's crashed on malformed files.
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
 #include <vtkNew.h>
 #include <vtkOBJReader.h>
-#include <vtkPLYReader.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkSTLReader.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -20,10 +21,27 @@
 #include <string>
 #include <string_view>
 
-#include "core/scene/scene_loader.h"
+#include "core/scene/mesh_readers.h"
 #include "core/util/error.h"
 
 namespace envy {
+
+std::string quotedExcerpt(std::string_view s) {
+    std::string q(s.substr(0, 40));
+    if (s.size() > 40) q += "...";
+    return "'" + q + "'";
+}
+
+bool isFloatCoordinate(double v) { return std::isfinite(v) && std::abs(v) <= double(FLT_MAX); }
+
+std::string readMeshFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, "cannot open mesh file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw Error(path, "cannot read mesh file");
+    return ss.str();
+}
 
 namespace {
 
@@ -34,7 +52,7 @@ namespace {
 /// and knows the line number of what it returns, for "file:line: what" errors.
 class OffLines {
 public:
-    OffLines(std::string text, std::string path) : text_(std::move(text)), path_(std::move(path)) {}
+    OffLines(const std::string& text, std::string path) : text_(text), path_(std::move(path)) {}
 
     /// Next line with content (comment stripped); false at end of file.
     bool next(std::string_view* line) {
@@ -63,7 +81,7 @@ public:
     }
 
 private:
-    std::string text_;
+    const std::string& text_;
     std::string path_;
     size_t pos_ = 0;
     int lineNo_ = 0;
@@ -102,18 +120,12 @@ private:
     size_t p_ = 0;
 };
 
-std::string quoted(std::string_view s) {
-    std::string q(s.substr(0, 40));
-    if (s.size() > 40) q += "...";
-    return "'" + q + "'";
-}
+std::string quoted(std::string_view s) { return quotedExcerpt(s); }
 
-MeshData readOff(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, "cannot open mesh file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    OffLines lines(ss.str(), path);
+}  // namespace
+
+MeshData readOff(const std::string& path, const std::string& text) {
+    OffLines lines(text, path);
 
     std::string_view line;
     if (!lines.next(&line)) lines.failEof("empty file: expected an 'OFF' header");
@@ -185,8 +197,10 @@ MeshData readOff(const std::string& path) {
     return mesh;
 }
 
+namespace {
+
 // ---------------------------------------------------------------------------------------
-// VTK formats
+// OBJ, through VTK
 
 /// Collects VTK's error messages from a reader instead of letting them go to stderr,
 /// so they can be part of the envy::Error.
@@ -273,10 +287,10 @@ MeshData readMesh(const std::string& path) {
         if (!probe) throw Error(path, "cannot open mesh file");
     }
     const std::string ext = lowerExtension(path);
-    if (ext == ".off") return readOff(path);
-    if (ext == ".ply") return readWithVtk<vtkPLYReader>(path, "PLY");
+    if (ext == ".off") return readOff(path, readMeshFile(path));
+    if (ext == ".ply") return readPly(path, readMeshFile(path));
     if (ext == ".obj") return readWithVtk<vtkOBJReader>(path, "OBJ");
-    if (ext == ".stl") return readWithVtk<vtkSTLReader>(path, "STL");
+    if (ext == ".stl") return readStl(path, readMeshFile(path));
     throw Error(path, "unknown mesh format '" + ext + "' (.off, .ply, .obj and .stl are read)");
 }
 

@@ -1,6 +1,7 @@
 #include "core/scene/scene_description.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -22,7 +23,17 @@ FileStamp FileStamp::of(const std::string& path) {
     return s;
 }
 
+bool withinSceneRange(const Vec3& v) {
+    for (int i = 0; i < 3; ++i)
+        if (!(std::abs(v[i]) <= kMaxSceneCoordinate)) return false;  // NaN fails too
+    return true;
+}
+
 CameraFault cameraFault(const Camera& cam) {
+    // First, so that an eye at 1e30 is not reported as the up vector's fault (its length
+    // overflows).
+    if (!withinSceneRange(cam.eye) || !withinSceneRange(cam.target) || !withinSceneRange(cam.up))
+        return CameraFault::OutOfRange;
     const Vec3 forward = cam.target - cam.eye;
     if (glm::length(forward) < 1e-6f) return CameraFault::TargetAtEye;
     if (glm::length(cam.up) < 1e-6f) return CameraFault::ZeroUp;
@@ -35,6 +46,8 @@ std::string describeCameraFault(CameraFault f) {
     switch (f) {
         case CameraFault::None:
             return "";
+        case CameraFault::OutOfRange:
+            return "a coordinate is beyond ±1e+18, the range the ray tracer works in";
         case CameraFault::TargetAtEye:
             return "the camera target coincides with its eye";
         case CameraFault::ZeroUp:
@@ -148,8 +161,17 @@ Scene SceneDescription::at(int frame) const {
     s.transport = transport_;
     for (const ObjectDescription& o : objects_) {
         if (std::string why = transformProblem(o, frame); !why.empty()) throw Error(o.where, why);
+        const size_t first = s.positions.size();
         addMesh(s, o.name, o.mesh->positions, o.mesh->triangles, o.mesh->normals, o.toWorld(frame),
                 o.material);
+        // A transform may take finite vertices beyond the ray tracer's range or to infinity,
+        // where Embree drops their triangles and the object vanishes without a word.
+        for (size_t i = first; i < s.positions.size(); ++i)
+            if (!withinSceneRange(s.positions[i])) {
+                const std::string what = "the transform puts vertex " + std::to_string(i - first) +
+                                         " beyond ±1e+18, the range the ray tracer works in";
+                throw Error(o.where, animated() ? atFrame(frame, what) : what);
+            }
     }
     return s;
 }

@@ -116,9 +116,17 @@ private:
     std::optional<KeyRange> keyRange_;
 };
 
+/// The largest world-space coordinate a scene may have. Embree traces only rays whose origin
+/// and direction components are within ±1.844e18 (its FLT_LARGE; beyond, its ray.valid()
+/// assertion aborts), so cameras and vertices stay within ±1e18, far from float overflow.
+constexpr float kMaxSceneCoordinate = 1e18f;
+/// Whether every component of \p v is finite and within ±kMaxSceneCoordinate.
+bool withinSceneRange(const Vec3& v);
+
 /// What keeps a camera from imaging anything.
-enum class CameraFault { None, TargetAtEye, ZeroUp, UpAlongView };
-/// The first fault of \p cam: its target at its eye, a zero up vector, or up along the view.
+enum class CameraFault { None, OutOfRange, TargetAtEye, ZeroUp, UpAlongView };
+/// The first fault of \p cam: a coordinate beyond kMaxSceneCoordinate, its target at its
+/// eye, a zero up vector, or up along the view.
 CameraFault cameraFault(const Camera& cam);
 /// "the camera target coincides with its eye", … ("" for None).
 std::string describeCameraFault(CameraFault f);

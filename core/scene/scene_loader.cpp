@@ -26,7 +26,8 @@ using nlohmann::json;
 
 constexpr const char* kFormat = "envylight-scene";
 constexpr long long kVersion = kSceneFormatVersion;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Sizes as large as a scene may be (scene_description.h).
+constexpr double kMaxSize = double(kMaxSceneCoordinate);
 
 std::string readText(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -39,20 +40,8 @@ std::string readText(const std::string& path) {
 }
 
 json parse(const std::string& path, const std::string& text) {
-    try {
-        // Comments (// and /* */) are allowed: scene files are written by hand.
-        return json::parse(text, nullptr, true, true);
-    } catch (const json::parse_error& e) {
-        // nlohmann reports "[json.exception.parse_error.101] parse error at line L, column C:
-        // syntax error while parsing …"; keep the cause, put our own file:line:col first.
-        std::string msg = e.what();
-        if (size_t p = msg.find("parse error"); p != std::string::npos) {
-            if (size_t colon = msg.find(": ", p); colon != std::string::npos) msg = msg.substr(colon + 2);
-        }
-        // e.byte counts the bytes read, the offending one included.
-        const size_t byte = e.byte > 0 ? size_t(e.byte) - 1 : 0;
-        throw Error(lineColumnOf(path, text, byte), msg);
-    }
+    // Comments (// and /* */) are allowed: scene files are written by hand.
+    return parseJsonText(path, text, "", /*comments=*/true);
 }
 
 /// The file's version, once it is known to be a scene file this program reads.
@@ -151,6 +140,10 @@ CameraDescription buildCamera(const JsonField& c) {
     switch (cameraFault(cam)) {
         case CameraFault::None:
             break;
+        case CameraFault::OutOfRange:
+            for (const char* k : {"eye", "target", "up"})
+                if (c.has(k) && !withinSceneRange(c[k].asVec3())) c[k].fail(describeCameraFault(CameraFault::OutOfRange));
+            c.fail(describeCameraFault(CameraFault::OutOfRange));
         case CameraFault::TargetAtEye:
             c["target"].fail(describeCameraFault(CameraFault::TargetAtEye));
         case CameraFault::ZeroUp:
@@ -271,9 +264,9 @@ ObjectDescription buildObject(const JsonField& o, size_t index, const std::files
     d.material = o.has("material") ? buildMaterial(o["material"]) : Material{};
 
     if (kind == "plane") {
-        d.mesh = std::make_shared<const ShapeMesh>(makePlane(float(o.number("size", 1.0, 1e-6, kInf))));
+        d.mesh = std::make_shared<const ShapeMesh>(makePlane(float(o.number("size", 1.0, 1e-6, kMaxSize))));
     } else if (kind == "sphere") {
-        const float radius = float(o.number("radius", 1.0, 1e-6, kInf));
+        const float radius = float(o.number("radius", 1.0, 1e-6, kMaxSize));
         const int segments = int(o.integer("segments", 64, 3, 4096));
         d.mesh = std::make_shared<const ShapeMesh>(makeSphere(radius, segments));
     } else {
@@ -290,7 +283,7 @@ ObjectDescription buildObject(const JsonField& o, size_t index, const std::files
         if (o.has("fit")) {
             // "fit" normalises the mesh's size before its transform, so scenes need not
             // know each mesh's native units (armadillo spans ±63, bunny00 ±0.5).
-            const float fit = float(o.number("fit", 1.0, 1e-6, kInf));
+            const float fit = float(o.number("fit", 1.0, 1e-6, kMaxSize));
             d.fit = fitTransform(mesh.positions, fit);
         }
         // No normals: addMesh() computes smooth ones in world space at each frame.

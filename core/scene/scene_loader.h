@@ -40,8 +40,10 @@ struct MeshData {
     std::vector<glm::uvec3> triangles;
 };
 
-/// Reads OFF (own reader, polygons fan-triangulated), PLY, OBJ, STL (VTK readers), by
-/// extension. Throws envy::Error with the file (and line for OFF) on bad input.
+/// Reads OFF, PLY (ASCII and binary), STL (ASCII and binary; shared corners merged) with our
+/// own readers and OBJ with VTK's, by extension; polygons are fan-triangulated. Throws
+/// envy::Error with the file and the line ("FILE:N") or byte ("FILE: byte offset N") on bad
+/// input; no input crashes it or allocates more than the file can hold.
 MeshData readMesh(const std::string& path);
 
 }  // namespace envy

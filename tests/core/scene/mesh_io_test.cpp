@@ -1,4 +1,4 @@
-// Mesh readers: our OFF parser on inline files (and its errors), VTK formats round trip,
+// Mesh readers: our OFF parser on inline files (and its errors), every format's round trip,
 // the sample meshes' counts.
 #include <gtest/gtest.h>
 
@@ -103,7 +103,7 @@ TEST(MeshIo, MissingUnknownAndUnreadableFiles) {
     EXPECT_EQ(meshError(dir.path().string()), dir.path().string() + ": is a directory, not a mesh file");
     const std::string junk = dir.write("junk.ply", "this is not a ply file\n");
     const std::string e = meshError(junk);
-    EXPECT_EQ(e, junk + ": not a readable PLY file (VTK: Could not open PLY file)");
+    EXPECT_EQ(e, junk + ":1: expected 'ply' as the first line, found 'this is not a ply file'");
 }
 
 /// A unit square (two triangles as one quad) and a triangle, 5 vertices, per format.
@@ -151,7 +151,7 @@ TEST(MeshIo, StlRoundTripMergesVertices) {
     const std::string p = dir.write("m.STL", "solid hand\n" + facet("0 0 0", "1 0 0", "1 1 0") +
                                                  facet("0 0 0", "1 1 0", "0 1 0") +
                                                  facet("1 0 0", "2 0 0", "1 1 0") + "endsolid hand\n");
-    // STL repeats each corner per facet; VTK's reader merges them back to 5.
+    // STL repeats each corner per facet; the reader merges them back to 5.
     expectSquareAndTriangle(readMesh(p), 5);
 }
 

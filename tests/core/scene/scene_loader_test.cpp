@@ -290,11 +290,54 @@ TEST(SceneLoader, KeyTypeAndRangeErrorsNameTheirJsonPath) {
     EXPECT_EQ(loadError(dir, sceneText(R"({ "primitive": "sphere", "segments": 2 })")),
               "S: /objects/0/segments: must be between 3 and 4096, found 2");
     EXPECT_EQ(loadError(dir, sceneText(R"({ "mesh": "box.off", "fit": -1 })")),
-              "S: /objects/0/fit: must be at least 1e-06, found -1");
+              "S: /objects/0/fit: must be between 1e-06 and 1e+18, found -1");
     EXPECT_EQ(loadError(dir, sceneText(R"({ "mesh": "box.off", "transform": { "scale": [1, 0, 1] } })")),
               "S: /objects/0/transform/scale: scale must not be zero (the object would be flat)");
     EXPECT_EQ(loadError(dir, sceneText(R"({ "mesh": "box.off", "transform": { "rotate": [0, 90, 0] } })")),
               "S: /objects/0/transform/rotate: unknown key (did you mean 'rotate_deg'?)");
+}
+
+// Issue 12: finite doubles that overflow a float (1e39, 1e308) passed and aborted inside
+// Embree (ray.valid()) or made the object vanish; so did floats beyond Embree's ray range.
+TEST(SceneLoader, NumbersBeyondSinglePrecisionOrTheRayTracersRangeAreRefused) {
+    TempDir dir;
+    dir.write("box.off", kBoxOff);
+    auto cam = [&](const std::string& camera) {
+        return loadError(dir, "{ \"format\": \"envylight-scene\", \"version\": 2, \"camera\": " + camera +
+                                  ", \"objects\": [ { \"primitive\": \"plane\" } ] }");
+    };
+    const std::string tooLarge = " is too large: values are used in single precision, which holds up to ±3.40282e+38";
+    EXPECT_EQ(cam(R"({ "eye": [0, 0, 1e39], "target": [0, 0, 0] })"), "S: /camera/eye/2: 1e+39" + tooLarge);
+    EXPECT_EQ(cam(R"({ "eye": [0, 0, 5], "target": [-1e308, 0, 0] })"), "S: /camera/target/0: -1e+308" + tooLarge);
+    EXPECT_EQ(cam(R"({ "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1e39, 0] })"),
+              "S: /camera/up/1: 1e+39" + tooLarge);
+    // A float, but beyond the rays Embree traces; it was reported as a parallel up vector.
+    EXPECT_EQ(cam(R"({ "eye": [0, 0, 1e30], "target": [0, 0, 0] })"),
+              "S: /camera/eye: a coordinate is beyond ±1e+18, the range the ray tracer works in");
+    EXPECT_EQ(cam(R"({ "target": [0, 0, 0], "keyframes": [ { "frame": 1, "eye": [0, 0, 4] },
+                                                          { "frame": 10, "eye": [0, 0, 1e30] } ] })"),
+              "S: /camera/keyframes: at frame 2: a coordinate is beyond ±1e+18, the range the ray tracer works in");
+    EXPECT_EQ(cam(R"({ "target": [0, 0, 0], "keyframes": [ { "frame": 1, "eye": [0, 0, 4] },
+                                                          { "frame": 10, "eye": [0, 0, 1e39] } ] })"),
+              "S: /camera/keyframes/1/eye/2: 1e+39" + tooLarge);
+
+    auto object = [&](const std::string& o) { return loadError(dir, sceneText(o)); };
+    EXPECT_EQ(object(R"({ "mesh": "box.off", "transform": { "translate": [1e39, 0, 0] } })"),
+              "S: /objects/0/transform/translate/0: 1e+39" + tooLarge);
+    EXPECT_EQ(object(R"({ "mesh": "box.off", "transform": { "scale": 1e308 } })"),
+              "S: /objects/0/transform/scale: 1e+308" + tooLarge);
+    // Finite floats that the transform takes beyond the range: the box vanished.
+    EXPECT_EQ(object(R"({ "mesh": "box.off", "transform": { "scale": 1e30 } })"),
+              "S: /objects/0/transform: the transform puts vertex 0 beyond ±1e+18, the range the ray tracer works in");
+    EXPECT_EQ(object(R"({ "primitive": "sphere", "radius": 1e39 })"),
+              "S: /objects/0/radius: must be between 1e-06 and 1e+18, found 1e+39");
+    EXPECT_EQ(object(R"({ "primitive": "plane", "size": 1e19 })"),
+              "S: /objects/0/size: must be between 1e-06 and 1e+18, found 1e+19");
+    // A number beyond even a double: located, not nlohmann's "[json.exception.out_of_range.406]".
+    EXPECT_EQ(object(R"({ "primitive": "plane", "size": 1e400 })"),
+              "S:4:48: the number 1e400 is beyond the range of a double (±1.8e308)");
+    // The largest accepted values still load.
+    EXPECT_EQ(object(R"({ "mesh": "box.off", "transform": { "translate": [1e17, 0, 0] } })"), "no error");
 }
 
 TEST(SceneLoader, MeshErrorsCarryTheJsonPathAndTheMeshLocation) {
