@@ -3,12 +3,14 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "app/cli/commands.h"
 #include "core/util/error.h"
 #include "core/util/heap_reserve.h"
+#include "core/util/temp_files.h"
 
 namespace {
 
@@ -36,6 +38,9 @@ int main(int argc, char** argv) {
     // 10–30 µs each on these VMs, which turned a 0.2 ms brightness edit into 47 ms
     // (core/util/heap_reserve.h). `render GRAPH` and `bench` also keep a touched reserve.
     envy::HeapReserve::configureMalloc();
+    // Ctrl-C, kill and a closed terminal remove the temporaries being written (a transport
+    // cache's is preallocated: gigabytes) before the signal ends the process.
+    envy::installTempCleanupOnSignals();
     if (argc < 2) {
         printUsage(stderr);
         return 2;
@@ -53,6 +58,14 @@ int main(int argc, char** argv) {
     } catch (const envy::Cancelled&) {
         std::fprintf(stderr, "envylight: cancelled\n");
         return 130;
+    } catch (const std::bad_alloc&) {
+        // The readers check sizes against their files before allocating; what is left is a
+        // request the input honestly makes (a resolution, a light resolution) that does not
+        // fit in this machine's memory.
+        std::fprintf(stderr,
+                     "envylight: error: out of memory: the command needs more memory than this machine has "
+                     "(lower a resolution: image size, light_face_res, the map's face resolution)\n");
+        return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "envylight: error: %s\n", e.what());
         return 2;

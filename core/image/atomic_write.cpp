@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "core/util/error.h"
+#include "core/util/temp_files.h"
 
 namespace envy {
 
@@ -31,6 +32,8 @@ std::string baseName(const std::string& path) {
 /// make outputs unreadable to other users).
 std::string createTempBeside(const std::string& path) {
     static std::atomic<unsigned> counter{0};
+    // What killed writers left here goes first (once per folder and process).
+    sweepAbandonedTempsOnce(directoryOf(path));
     const std::string prefix =
         directoryOf(path) + "." + baseName(path) + ".tmp-" + std::to_string(::getpid()) + "-";
     for (int attempt = 0; attempt < 100; ++attempt) {
@@ -38,6 +41,7 @@ std::string createTempBeside(const std::string& path) {
         const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd >= 0) {
             ::close(fd);
+            registerTempFile(name);  // removed by a SIGINT/SIGTERM/SIGHUP (core/util/temp_files.h)
             return name;
         }
         if (errno != EEXIST) throw Error(path, std::string("cannot write (") + std::strerror(errno) + ")");
@@ -54,13 +58,16 @@ void writeFileAtomically(const std::string& path, const std::function<void(const
         write(temp);
     } catch (...) {
         std::remove(temp.c_str());
+        unregisterTempFile(temp);
         throw;
     }
     if (std::rename(temp.c_str(), path.c_str()) != 0) {
         const int err = errno;
         std::remove(temp.c_str());
+        unregisterTempFile(temp);
         throw Error(path, std::string("cannot write (rename failed: ") + std::strerror(err) + ")");
     }
+    unregisterTempFile(temp);
 }
 
 }  // namespace envy

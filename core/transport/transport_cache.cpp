@@ -3,23 +3,27 @@
 #include <fcntl.h>
 #include <pwd.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <future>
+#include <thread>
 
 #include "core/envmap/cubemap.h"
 #include "core/image/atomic_write.h"
 #include "core/transport/cache_format.h"
 #include "core/transport/half_codec.h"
 #include "core/util/hash.h"
+#include "core/util/temp_files.h"
 
 namespace envy {
 
@@ -164,19 +168,6 @@ std::string verifyRows(int fd, const TransportCacheInfo& info, const std::vector
     return firstBad == UINT32_MAX ? std::string() : rowMismatch(firstBad);
 }
 
-/// Removes temporary files of \p name left by processes that no longer run (killed mid-build).
-void removeAbandonedTemps(const std::string& dir, const std::string& name) {
-    const std::string prefix = "." + name + ".tmp-";  // writeFileAtomically()'s naming
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir, ec)) {
-        const std::string f = entry.path().filename().string();
-        if (f.rfind(prefix, 0) != 0) continue;
-        const long pid = std::strtol(f.c_str() + prefix.size(), nullptr, 10);
-        if (pid <= 0 || pid == long(::getpid())) continue;
-        if (::kill(pid_t(pid), 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
-    }
-}
-
 /// Stored value = T·scale: as large as possible for half's precision (tiny diffuse values
 /// stay out of its subnormals), bounded so the largest possible entry stays finite.
 float valueScaleFor(const Scene& scene) {
@@ -193,6 +184,36 @@ float valueScaleFor(const Scene& scene) {
     const float bound = 1.0f + maxRho * maxOmega;
     return std::min(float(6.0 * n * n / (4.0 * kPiD)), 30000.0f / bound);
 }
+
+/// An exclusive lock on one cache entry (flock on `transport-KEY.envt.lock` beside it), held
+/// while a process checks the entry and builds it. Waiting polls, so that a cancel
+/// (\p progress returning false) is still seen; a folder where no lock file can be made
+/// (read-only) goes without, as before.
+class EntryLock {
+public:
+    EntryLock(const std::string& lockPath, const ProgressFn& progress, bool* waited) {
+        fd_ = ::open(lockPath.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        if (fd_ < 0) return;
+        while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+            if (errno != EWOULDBLOCK && errno != EINTR) return;  // no locking here: go on
+            *waited = true;
+            if (progress && !progress(0.0)) {
+                ::close(fd_);
+                fd_ = -1;
+                throw Cancelled();
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+    }
+    EntryLock(const EntryLock&) = delete;
+    EntryLock& operator=(const EntryLock&) = delete;
+    ~EntryLock() {
+        if (fd_ >= 0) ::close(fd_);  // releases the lock
+    }
+
+private:
+    int fd_ = -1;
+};
 
 }  // namespace
 
@@ -342,8 +363,14 @@ std::shared_ptr<TransportCache> TransportCache::openOrBuild(const Scene& scene, 
     const uint64_t key = keyFor(scene);
     const std::string name = fileNameFor(key);
     const std::string path = (fs::path(dir) / name).string();
-    removeAbandonedTemps(dir, name);
+    // Temporaries of killed builds, of every key (a dead build of another scene's transport
+    // would otherwise hold its gigabytes forever).
+    sweepAbandonedTemps(dir);
 
+    // Two precomputes of one scene: the second waits for the first (the entry's lock) and
+    // then finds its file, instead of computing the same transport again.
+    bool waited = false;
+    const EntryLock lock(path + ".lock", progress, &waited);
     std::string why;
     if (fs::exists(path, ec)) {
         try {

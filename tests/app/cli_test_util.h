@@ -91,7 +91,13 @@ public:
     /// Runs `envylight ARGS...` in this folder with $ENVY_CACHE_DIR = cacheDir() and $OCIO
     /// unset (so the project's own colour config is used), and waits for it.
     CliRun run(const std::vector<std::string>& args, double timeoutSeconds = 60) const {
-        CliRun r;
+        const pid_t pid = spawn(args);
+        if (pid < 0) return CliRun{};
+        return wait(pid, timeoutSeconds);
+    }
+
+    /// Starts `envylight ARGS...` as run() does, without waiting; -1 if it cannot start.
+    pid_t spawn(const std::vector<std::string>& args) const {
         const std::string outPath = file(".stdout"), errPath = file(".stderr");
 
         std::vector<std::string> argStore{ENVY_CLI};
@@ -122,9 +128,15 @@ public:
         posix_spawn_file_actions_destroy(&fa);
         if (rc != 0) {
             ADD_FAILURE() << "cannot start " << ENVY_CLI << ": " << std::strerror(rc);
-            return r;
+            return -1;
         }
+        return pid;
+    }
 
+    /// Waits for a spawn()ed run (killing it after \p timeoutSeconds) and collects its output.
+    CliRun wait(pid_t pid, double timeoutSeconds = 60) const {
+        CliRun r;
+        const std::string outPath = file(".stdout"), errPath = file(".stderr");
         int ws = 0;
         const auto deadline =
             std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutSeconds);

@@ -2,6 +2,8 @@
 #include "core/image/atomic_write.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <stdexcept>
@@ -55,6 +57,27 @@ TEST(AtomicWrite, MissingDirectoryIsAnError) {
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), (target + ": cannot write (No such file or directory)").c_str());
     }
+}
+
+}  // namespace
+}  // namespace envy
+
+namespace envy {
+namespace {
+
+// Issue 12: a killed graph render left hidden temporaries in its output folder, some nested
+// ("..x.exr.tmp-A-1.tmp-B-2"); the first write into the folder now sweeps those whose owner
+// is gone.
+TEST(AtomicWrite, TheFirstWriteIntoAFolderSweepsTemporariesOfEndedProcesses) {
+    test::TempDir dir;
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    ::waitpid(child, nullptr, 0);
+    const std::string dead = std::to_string(child);
+    for (const std::string& name : {".env.0001.exr.tmp-" + dead + "-0", "..env.0002.exr.tmp-" + dead + "-3.tmp-" + dead + "-4"})
+        std::ofstream(dir.file(name)) << "partial";
+    writeFileAtomically(dir.file("env.0003.exr"), [](const std::string& temp) { std::ofstream(temp) << "new"; });
+    EXPECT_EQ(dir.list(), std::vector<std::string>{"env.0003.exr"});
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "core/transport/render_exact.h"
@@ -31,9 +32,10 @@ std::vector<Rgb> rowOf(const TransportSource& t, uint32_t p) {
     return r;
 }
 
+/// Files in \p dir other than the entries' (empty) lock files.
 size_t filesIn(const std::string& dir) {
     size_t n = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+    for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() != ".lock";
     return n;
 }
 
@@ -65,6 +67,20 @@ protected:
         return TransportCache::openOrBuild(scene, dir.str(), {}, built, warning);
     }
 };
+
+// Issue 12: two precomputes of one scene both computed it. The second now waits for the
+// first's lock and reuses its file.
+TEST_F(TransportCacheTest, TwoBuildsOfOneSceneComputeItOnce) {
+    bool built[2] = {false, false};
+    std::shared_ptr<TransportCache> caches[2];
+    std::thread other([&] { caches[1] = build(&built[1]); });
+    caches[0] = build(&built[0]);
+    other.join();
+    EXPECT_EQ(int(built[0]) + int(built[1]), 1) << "exactly one of them computed the transport";
+    EXPECT_EQ(caches[0]->path(), caches[1]->path());
+    EXPECT_EQ(rowOf(*caches[0], 5), rowOf(*caches[1], 5));
+    EXPECT_EQ(filesIn(dir.str()), 1u);
+}
 
 TEST_F(TransportCacheTest, RoundTripMatchesThePrecompute) {
     bool built = false;
