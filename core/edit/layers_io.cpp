@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,8 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
 #include <sstream>
 
 #include "core/edit/stroke_transport.h"
@@ -23,6 +26,7 @@
 #include "core/scene/json_check.h"
 #include "core/util/error.h"
 #include "core/util/hash.h"
+#include "core/util/temp_files.h"
 
 namespace envy {
 
@@ -53,8 +57,10 @@ public:
     PendingFiles(const PendingFiles&) = delete;
     PendingFiles& operator=(const PendingFiles&) = delete;
     ~PendingFiles() {
-        for (const File& f : files_)
+        for (const File& f : files_) {
             if (!f.renamed) std::remove(f.temp.c_str());
+            unregisterTempFile(f.temp);
+        }
     }
 
     /// A fresh, empty file beside \p target (so the rename never crosses file systems).
@@ -62,6 +68,7 @@ public:
     std::string reserve(const std::string& target) {
         static std::atomic<unsigned> counter{0};
         const fs::path t(target);
+        sweepAbandonedTempsOnce(t.parent_path().string());  // what killed writes left here
         const std::string prefix =
             (t.parent_path() / ("." + t.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-"))
                 .string();
@@ -71,6 +78,7 @@ public:
             if (fd >= 0) {
                 ::close(fd);
                 files_.push_back({target, name, false});
+                registerTempFile(name);  // removed on SIGINT/SIGTERM/SIGHUP
                 return name;
             }
             if (errno != EEXIST)
@@ -103,12 +111,23 @@ private:
     std::vector<File> files_;
 };
 
-/// Writes \p img as a float EXR to a temporary of \p target; errors name the target.
+/// A fresh id for one write of a set: 16 hex digits, from the random device, the clock and
+/// the process, so that two writes (even of two processes at one instant) differ.
+std::string newGeneration() {
+    std::random_device rd;
+    const uint64_t r = (uint64_t(rd()) << 32) ^ uint64_t(rd());
+    const uint64_t t = uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+    return hex64(r ^ (t * 0x9e3779b97f4a7c15ull) ^ (uint64_t(::getpid()) << 17));
+}
+
+/// Writes \p img as a float EXR, stamped with \p generation, to a temporary of \p target;
+/// errors name the target.
 void writeExrPending(PendingFiles& pending, const std::string& target, const ImageRgb& img,
-                     EnvmapLayout layout) {
+                     EnvmapLayout layout, const std::string& generation) {
     const std::string temp = pending.reserve(target);
     try {
-        writeExr(temp, img, layout, ExrPixelType::Float, ExrCompression::Zip);
+        writeExr(temp, img, layout, ExrPixelType::Float, ExrCompression::Zip,
+                 {{kLayersGenerationAttribute, generation}});
     } catch (const Error& e) {
         throw Error(target, e.what_only());
     }
@@ -116,10 +135,10 @@ void writeExrPending(PendingFiles& pending, const std::string& target, const Ima
 
 /// Writes one editor-facing map (Lf, Lb, mask) and returns its sidecar entry.
 ordered_json writeMapFile(PendingFiles& pending, const std::string& target, const CubeMap& map,
-                          const LayersWriteOptions& o) {
+                          const LayersWriteOptions& o, const std::string& generation) {
     const ImageRgb img =
         o.layout == EnvmapLayout::Cube ? cubeToImage(map) : cubeToLatLong(map, o.latLongHeight).image();
-    writeExrPending(pending, target, img, o.layout);
+    writeExrPending(pending, target, img, o.layout, generation);
     return ordered_json{{"file", fs::path(target).filename().string()},
                         {"layout", layoutName(o.layout)},
                         {"width", img.width},
@@ -129,7 +148,7 @@ ordered_json writeMapFile(PendingFiles& pending, const std::string& target, cons
 /// Writes the rows of \p t as a float cube at the light resolution; returns the entry, or
 /// null for a stroke without rows.
 ordered_json writeTransportFile(PendingFiles& pending, const std::string& target, const StrokeTransport& t,
-                                const std::string& base, const char* what) {
+                                const std::string& base, const char* what, const std::string& generation) {
     if (t.rows.empty()) return nullptr;
     const int n = t.lightFaceRes;
     if (n <= 0 || t.rows.size() != size_t(kFaceCount) * size_t(n) * size_t(n))
@@ -146,7 +165,7 @@ ordered_json writeTransportFile(PendingFiles& pending, const std::string& target
     }
     CubeMap rows(n);
     std::copy(t.rows.begin(), t.rows.end(), rows.texels().begin());
-    writeExrPending(pending, target, cubeToImage(rows), EnvmapLayout::Cube);
+    writeExrPending(pending, target, cubeToImage(rows), EnvmapLayout::Cube, generation);
     return ordered_json{{"file", fs::path(target).filename().string()},
                         {"light_face_res", n},
                         {"density_face_res", t.density.faceRes()},
@@ -210,20 +229,10 @@ void appendJson(std::string& out, const ordered_json& j, int indent) {
 // Reading
 
 json parseSidecar(const std::string& path, const std::string& text) {
-    try {
-        return json::parse(text);
-    } catch (const json::parse_error& e) {
-        // nlohmann says "[json.exception.parse_error.101] parse error at line L, column C: …";
-        // keep the cause, put our own file:line:col first (e.byte counts the offending byte).
-        std::string msg = e.what();
-        if (size_t p = msg.find("parse error"); p != std::string::npos)
-            if (size_t colon = msg.find(": ", p); colon != std::string::npos) msg = msg.substr(colon + 2);
-        throw Error(lineColumnOf(path, text, e.byte > 0 ? size_t(e.byte) - 1 : 0),
-                    "malformed layers file: " + msg);
-    }
+    return parseJsonText(path, text, "malformed layers file: ");
 }
 
-void checkFormatAndVersion(const JsonField& root) {
+int checkFormatAndVersion(const JsonField& root) {
     if (!root.value().is_object()) root.fail("expected an object, found " + describeJson(root.value()));
     if (!root.has("format")) root.fail("missing key 'format': not an envylight layers file");
     const JsonField format = root["format"];
@@ -238,8 +247,47 @@ void checkFormatAndVersion(const JsonField& root) {
                      ", newer than this program, which reads up to version " +
                      std::to_string(kLayersFormatVersion) + "; update envyLight to read it");
     if (v < 1) version.fail("version must be at least 1, found " + std::to_string(v));
-    // Older versions are upgraded here, one JSON → JSON step per version, before anything
-    // below reads the document (as the graph and scene loaders do). Version 1 is the first.
+    return int(v);
+}
+
+/// Version 1 → 2: a version-1 set has no generation; null says so, and its files must then
+/// carry none either (a file that does was written by a version-2 write: the set is torn).
+json upgradeV1ToV2(json doc) {
+    doc["version"] = 2;
+    doc["generation"] = nullptr;
+    return doc;
+}
+
+/// Older versions are upgraded one JSON → JSON step per version before anything reads the
+/// document (as the graph and scene loaders do).
+json upgradeSidecar(json doc, int version) {
+    if (version == 1) doc = upgradeV1ToV2(std::move(doc));
+    return doc;
+}
+
+/// The sidecar's generation; nullopt for a set written before generations (version 1).
+std::optional<std::string> readGeneration(const JsonField& root) {
+    if (!root.has("generation")) root.fail("missing key 'generation'");
+    const JsonField g = root["generation"];
+    if (g.value().is_null()) return std::nullopt;
+    const std::string s = g.asString();
+    if (s.size() != 16 || s.find_first_not_of("0123456789abcdef") != std::string::npos)
+        g.fail("expected 16 hexadecimal digits, found \"" + s + "\"");
+    return s;
+}
+
+/// Fails unless file \p path belongs to the write the sidecar records: its generation
+/// attribute must be the sidecar's. A file without one is accepted (an editor that saved it
+/// may have dropped the attribute; that is the §6 workflow, not a torn write).
+void checkGeneration(const std::string& path, const std::optional<std::string>& expected, const std::string& role,
+                     const std::string& sidecar) {
+    const ExrInfo info = probeExr(path);
+    const auto it = info.strings.find(kLayersGenerationAttribute);
+    if (it == info.strings.end() || (expected && it->second == *expected)) return;
+    throw Error(path, "the " + role + " was written by another write (generation " + it->second + ") than " +
+                          sidecar + " records (" + (expected ? "generation " + *expected : "no generation") +
+                          "): an interrupted or concurrent write left old and new files mixed; write the "
+                          "layers again");
 }
 
 int requiredInt(const JsonField& f, const char* key, long long lo, long long hi) {
@@ -279,7 +327,7 @@ std::string existingFile(const JsonField& f, const std::string& sidecar, const s
 
 /// An editor-facing map (Lf, Lb, mask) at the edit resolution \p faceRes.
 CubeMap readMapFile(const JsonField& f, const std::string& sidecar, const std::string& role, int faceRes,
-                    LayersFromFiles& out) {
+                    const std::optional<std::string>& generation, LayersFromFiles& out) {
     f.requireObject({"file", "layout", "width", "height"});
     const std::string layout = requiredMember(f, "layout").asString();
     if (layout != "latlong" && layout != "cube")
@@ -293,6 +341,7 @@ CubeMap readMapFile(const JsonField& f, const std::string& sidecar, const std::s
     } catch (const Error& e) {
         rethrowFor(e, role, sidecar);
     }
+    checkGeneration(path, generation, role, sidecar);
     out.files.push_back(path);
     // A lat-long set is always resampled (that is what lat-long means here); say so only
     // when the editor saved the file differently from how it was written.
@@ -327,7 +376,7 @@ std::vector<uint32_t> readPixelRuns(const JsonField& runs) {
 
 /// t̄_in or t̄_out: the pixels, the exact rows from their file and the density recomputed.
 StrokeTransport readTransport(const JsonField& t, const std::string& sidecar, const std::string& role,
-                              LayersFromFiles& out) {
+                              const std::optional<std::string>& generation, LayersFromFiles& out) {
     StrokeTransport st;
     if (t.value().is_null()) return st;
     t.requireObject({"file", "light_face_res", "density_face_res", "pixels"});
@@ -341,6 +390,7 @@ StrokeTransport readTransport(const JsonField& t, const std::string& sidecar, co
     } catch (const Error& e) {
         rethrowFor(e, role, sidecar);
     }
+    checkGeneration(path, generation, role, sidecar);
     out.files.push_back(path);
     const int n = st.lightFaceRes;
     if (img.width != n || img.height != 6 * n)
@@ -350,6 +400,9 @@ StrokeTransport readTransport(const JsonField& t, const std::string& sidecar, co
                               " cube): transport files are not for editing; write the layers again");
     const CubeMap rows = cubeFromImage(img);
     st.rows.assign(rows.texels().begin(), rows.texels().end());
+    if (densityRes > 0 && densityRes < n && n % densityRes != 0)
+        t["density_face_res"].fail("the light resolution " + std::to_string(n) + " is not a multiple of " +
+                                   std::to_string(densityRes) + " (a coarser density sums whole light texels)");
     if (densityRes > 0) {
         try {
             st.density = transportDensity(st.rows, n, densityRes);  // as averageTransport() made it
@@ -376,6 +429,7 @@ uint64_t readTransportKey(const JsonField& c) {
 }
 
 std::shared_ptr<const SelectionContext> readContext(const JsonField& c, const std::string& sidecar,
+                                                    const std::optional<std::string>& generation,
                                                     LayersFromFiles& out) {
     if (c.value().is_null()) return nullptr;
     c.requireObject({"kind", "channels", "epsilon", "eps_scale", "mean_intensity", "mean_albedo",
@@ -393,8 +447,8 @@ std::shared_ptr<const SelectionContext> readContext(const JsonField& c, const st
     ctx->renderedOut = c.requiredVec3("rendered_out");
     ctx->transportKey = readTransportKey(c);
     ctx->strokes = strokesFromJson(requiredMember(c, "strokes").value(), sidecar + ": /context/strokes");
-    ctx->in = readTransport(requiredMember(c, "t_in"), sidecar, "t̄_in", out);
-    ctx->out = readTransport(requiredMember(c, "t_out"), sidecar, "t̄_out", out);
+    ctx->in = readTransport(requiredMember(c, "t_in"), sidecar, "t̄_in", generation, out);
+    ctx->out = readTransport(requiredMember(c, "t_out"), sidecar, "t̄_out", generation, out);
     return ctx;
 }
 
@@ -463,12 +517,17 @@ std::vector<std::string> writeLayers(const std::string& base, const CubeMap& fg,
     PendingFiles pending;
     std::vector<std::string> written{names.foreground, names.background};
 
-    ordered_json doc{
-        {"format", kLayersFormat}, {"version", kLayersFormatVersion}, {"face_res", fg.faceRes()}};
-    doc["foreground"] = writeMapFile(pending, names.foreground, fg, o);
-    doc["background"] = writeMapFile(pending, names.background, bg, o);
+    // One id for this write, in every file and in the sidecar: renames are one at a time, so a
+    // kill between two leaves a mix that readLayers() must recognise (issue 12).
+    const std::string generation = newGeneration();
+    ordered_json doc{{"format", kLayersFormat},
+                     {"version", kLayersFormatVersion},
+                     {"generation", generation},
+                     {"face_res", fg.faceRes()}};
+    doc["foreground"] = writeMapFile(pending, names.foreground, fg, o, generation);
+    doc["background"] = writeMapFile(pending, names.background, bg, o, generation);
     if (mask) {
-        doc["mask"] = writeMapFile(pending, names.mask, *mask, o);
+        doc["mask"] = writeMapFile(pending, names.mask, *mask, o, generation);
         written.push_back(names.mask);
     }
     if (context) {
@@ -485,8 +544,8 @@ std::vector<std::string> writeLayers(const std::string& base, const CubeMap& fg,
         // Hex, not a JSON number: readers that hold numbers as doubles keep 53 bits only.
         ctx["transport_key"] = hex64(c.transportKey);
         ctx["strokes"] = ordered_json(strokesToJson(c.strokes));
-        ctx["t_in"] = writeTransportFile(pending, names.transportIn, c.in, base, "t̄_in");
-        ctx["t_out"] = writeTransportFile(pending, names.transportOut, c.out, base, "t̄_out");
+        ctx["t_in"] = writeTransportFile(pending, names.transportIn, c.in, base, "t̄_in", generation);
+        ctx["t_out"] = writeTransportFile(pending, names.transportOut, c.out, base, "t̄_out", generation);
         if (!c.in.rows.empty()) written.push_back(names.transportIn);
         if (!c.out.rows.empty()) written.push_back(names.transportOut);
         doc["context"] = std::move(ctx);
@@ -535,10 +594,13 @@ LayersFromFiles readLayers(const std::string& sidecar) {
         s << in.rdbuf();
         text = s.str();
     }
-    const json doc = parseSidecar(sidecar, text);
+    json doc = parseSidecar(sidecar, text);
+    const int version = checkFormatAndVersion(JsonField(doc, sidecar));
+    doc = upgradeSidecar(std::move(doc), version);
     const JsonField root(doc, sidecar);
-    checkFormatAndVersion(root);
-    root.requireObject({"format", "version", "face_res", "foreground", "background", "mask", "context"});
+    root.requireObject(
+        {"format", "version", "generation", "face_res", "foreground", "background", "mask", "context"});
+    const std::optional<std::string> generation = readGeneration(root);
     const int faceRes = requiredInt(root, "face_res", 1, 16384);
 
     LayersFromFiles out;
@@ -546,12 +608,12 @@ LayersFromFiles readLayers(const std::string& sidecar) {
     // Lf and Lb are each brought to the edit resolution, so one the editor saved at another
     // size still adds up with the other (L = Lf + Lb at one resolution).
     out.layers.foreground =
-        readMapFile(requiredMember(root, "foreground"), sidecar, "foreground", faceRes, out);
+        readMapFile(requiredMember(root, "foreground"), sidecar, "foreground", faceRes, generation, out);
     out.layers.background =
-        readMapFile(requiredMember(root, "background"), sidecar, "background", faceRes, out);
+        readMapFile(requiredMember(root, "background"), sidecar, "background", faceRes, generation, out);
     if (root.has("mask") && !root["mask"].value().is_null())
-        out.mask = readMapFile(root["mask"], sidecar, "mask", faceRes, out);
-    out.layers.context = readContext(requiredMember(root, "context"), sidecar, out);
+        out.mask = readMapFile(root["mask"], sidecar, "mask", faceRes, generation, out);
+    out.layers.context = readContext(requiredMember(root, "context"), sidecar, generation, out);
     return out;
 }
 

@@ -26,7 +26,12 @@ namespace envy {
 
 /// The sidecar's "format" value and the newest "version" this build reads and writes.
 inline constexpr const char* kLayersFormat = "envylight-layers";
-inline constexpr int kLayersFormatVersion = 1;
+/// Version 2 adds the generation: one id per write, in the sidecar and in every file the
+/// write made, so that a set torn by an interrupted write (a new foreground beside an old
+/// background) is refused instead of read as a mix. Version 1 sets are still read.
+inline constexpr int kLayersFormatVersion = 2;
+/// The EXR string attribute that carries a file's generation.
+inline constexpr const char* kLayersGenerationAttribute = "envylight_generation";
 
 /// The files of a layer set with base name B.
 struct LayersFiles {
@@ -88,7 +93,9 @@ struct LayersFromFiles {
 ///   ("FILE:line:col: …"), another format or a newer version ("FILE: /version: …"), any
 ///   malformed or out-of-range value ("FILE: /context/t_in/pixels/3: …"), a missing
 ///   referenced file ("FILE: /foreground/file: …"), an unreadable or corrupt EXR (its own
-///   name), and transport files whose resolution is not the one the sidecar records.
+///   name), transport files whose resolution is not the one the sidecar records, and a file
+///   whose generation attribute is not the sidecar's (written by another, interrupted write;
+///   a file without one, as an editor may save it, is accepted).
 LayersFromFiles readLayers(const std::string& sidecarPath);
 
 /// The files readLayers(\p sidecarPath) reads besides the sidecar, resolved as it resolves

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -78,21 +79,13 @@ StrokeSet strokesFromJson(const nlohmann::json& j, const std::string& where) {
 }
 
 StrokeSet parseStrokes(const std::string& text, const std::string& where) {
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        // Keep nlohmann's cause, put our own file:line:col first (e.byte counts the
-        // bytes read, the offending one included).
-        std::string msg = e.what();
-        if (size_t p = msg.find("parse error"); p != std::string::npos)
-            if (size_t colon = msg.find(": ", p); colon != std::string::npos) msg = msg.substr(colon + 2);
-        throw Error(lineColumnOf(where, text, e.byte > 0 ? e.byte - 1 : 0), "malformed stroke file: " + msg);
-    }
-    return strokesFromJson(j, where);
+    // Located syntax errors and number overflows (1e400), as the scene loader's.
+    return strokesFromJson(parseJsonText(where, text, "malformed stroke file: "), where);
 }
 
 StrokeSet loadStrokes(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error(path, "is a folder, not a stroke file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, std::string("cannot open stroke file: ") + std::strerror(errno));
     std::ostringstream text;

@@ -9,6 +9,7 @@
 #include <OpenEXR/ImfPartType.h>
 #include <OpenEXR/ImfRgbaFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 
 #include <algorithm>
@@ -242,7 +243,7 @@ ImageRgb readExr(const std::string& path, EnvmapLayout* layout) {
 }
 
 void writeExr(const std::string& path, const ImageRgb& img, EnvmapLayout layout, ExrPixelType type,
-              ExrCompression compression) {
+              ExrCompression compression, const ExrStringAttributes& strings) {
     if (img.empty() || img.width <= 0 || img.height <= 0 ||
         img.pixels.size() != size_t(img.width) * size_t(img.height))
         throw Error(path, "cannot write an empty image");
@@ -258,6 +259,7 @@ void writeExr(const std::string& path, const ImageRgb& img, EnvmapLayout layout,
     for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(pt));
     if (layout != EnvmapLayout::None)
         Imf::addEnvmap(header, layout == EnvmapLayout::Cube ? Imf::ENVMAP_CUBE : Imf::ENVMAP_LATLONG);
+    for (const auto& [name, value] : strings) header.insert(name, Imf::StringAttribute(value));
 
     Imf::FrameBuffer fb;
     const Imath::Box2i dw = header.dataWindow();
@@ -310,6 +312,9 @@ ExrInfo probeExr(const std::string& path) {
             info.channels.push_back({it.name(), pixelTypeName(it.channel().type), it.channel().xSampling,
                                      it.channel().ySampling});
         info.layout = layoutOf(h);
+        for (auto it = h.begin(); it != h.end(); ++it)
+            if (const auto* sa = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+                info.strings[it.name()] = sa->value();
         const Chromaticities c = chromaticitiesOf(h);
         if (!c.isRec709()) {
             char buf[160];

@@ -4,6 +4,7 @@
 /// Files are read into scene-linear Rec.709 (a `chromaticities` attribute naming other
 /// primaries is honoured), and written with OpenEXR's `envmap` attribute so that other tools
 /// read lat-long and cube maps the way envyLight does (DESIGN.md, "Conventions").
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,7 +52,12 @@ struct ExrInfo {
     /// "Rec.709" when the file has no `chromaticities` attribute or names Rec.709's, otherwise
     /// "r(x,y) g(x,y) b(x,y) w(x,y)".
     std::string primaries = "Rec.709";
+    /// The header's string attributes by name (`owner`, `envylight_generation`, …).
+    std::map<std::string, std::string> strings;
 };
+
+/// String attributes writeExr() adds to the header (name → value).
+using ExrStringAttributes = std::map<std::string, std::string>;
 
 /// Reads the RGB image of an EXR file, scanline or tiled, any compression, half/float/uint
 /// channels, as scene-linear Rec.709 floats.
@@ -78,7 +84,8 @@ ImageRgb readExr(const std::string& path, EnvmapLayout* layout = nullptr);
 /// \throws envy::Error(path, …) if the image is empty or holds NaN/infinite values, a cube map is
 ///   not W×6W, or the file cannot be written.
 void writeExr(const std::string& path, const ImageRgb& img, EnvmapLayout layout,
-              ExrPixelType type = ExrPixelType::Half, ExrCompression compression = ExrCompression::Zip);
+              ExrPixelType type = ExrPixelType::Half, ExrCompression compression = ExrCompression::Zip,
+              const ExrStringAttributes& strings = {});
 
 /// Reads only the header of an EXR file (cheap: no pixels are decoded).
 /// \throws envy::Error as readExr() for unreadable, non-EXR or corrupt files.

@@ -136,7 +136,10 @@ TEST(LayersIo, TheEditorFilesAreOrdinaryEnvironmentMaps) {
     EXPECT_EQ(probeExr(names.transportIn).layout, EnvmapLayout::Cube);  // the context is always a cube
     const json side = readJson(names.sidecar);
     EXPECT_EQ(side["format"], "envylight-layers");
-    EXPECT_EQ(side["version"], 1);
+    EXPECT_EQ(side["version"], 2);
+    EXPECT_EQ(side["generation"].get<std::string>().size(), 16u);
+    for (const std::string& file : {names.foreground, names.background, names.mask, names.transportIn})
+        EXPECT_EQ(probeExr(file).strings.at(kLayersGenerationAttribute), side["generation"]) << file;
     EXPECT_EQ(side["face_res"], kEdit);
     EXPECT_EQ(side["foreground"],
               (json{{"file", "set.fg.exr"}, {"layout", "latlong"}, {"width", 48}, {"height", 24}}));
@@ -351,12 +354,17 @@ TEST(LayersIo, ReadErrorsNameTheFileAndWhere) {
                   "not an envylight layers file");
 
     j = good;
-    j["version"] = 2;
+    j["version"] = 3;
     writeJson(side, j);
     EXPECT_EQ(readError(side),
               side +
-                  ": /version: the file is version 2, newer than this program, which reads up to "
-                  "version 1; update envyLight to read it");
+                  ": /version: the file is version 3, newer than this program, which reads up to "
+                  "version 2; update envyLight to read it");
+
+    j = good;
+    j["generation"] = "xyz";
+    writeJson(side, j);
+    EXPECT_EQ(readError(side), side + ": /generation: expected 16 hexadecimal digits, found \"xyz\"");
 
     j = good;
     j["context"]["epsilonn"] = 1;
@@ -414,6 +422,85 @@ TEST(LayersIo, ReadErrorsNameTheFileAndWhere) {
               names.transportIn + ": is 4×24, but " + side +
                   " records the t̄_in at light resolution 8 (a 8×48 cube): transport files are not "
                   "for editing; write the layers again");
+}
+
+/// Copies of the files of the set at \p base, to restore some of them later.
+std::map<std::string, std::vector<char>> snapshot(const std::string& base) {
+    const LayersFiles n = layersFiles(base);
+    std::map<std::string, std::vector<char>> files;
+    for (const std::string& f : {n.sidecar, n.foreground, n.background, n.mask, n.transportIn, n.transportOut})
+        if (fs::exists(f)) files[f] = test::readBytes(f);
+    return files;
+}
+
+// Issue 12: a kill between WriteLayers' renames left a new foreground beside the old
+// background and sidecar, and readLayers() read the mix without a word.
+TEST(LayersIo, ASetTornByAnInterruptedWriteIsRefused) {
+    Fixture f;
+    f.write(EnvmapLayout::Cube);
+    const LayersFiles names = layersFiles(f.base);
+    const auto oldSet = snapshot(f.base);
+    const std::string oldGeneration = readJson(f.sidecar())["generation"];
+    f.write(EnvmapLayout::Cube);
+    const auto newSet = snapshot(f.base);
+    const std::string newGeneration = readJson(f.sidecar())["generation"];
+    ASSERT_NE(oldGeneration, newGeneration) << "each write has its own generation";
+    const std::string torn = " than " + f.sidecar() + " records (generation " + oldGeneration +
+                             "): an interrupted or concurrent write left old and new files mixed; write the layers again";
+    // Killed after the first rename: the new foreground, everything else old.
+    for (const auto& [file, bytes] : oldSet)
+        if (file != names.foreground) test::writeBytes(file, bytes);
+    EXPECT_EQ(readError(f.sidecar()),
+              names.foreground + ": the foreground was written by another write (generation " + newGeneration + ")" + torn);
+    // Killed before the last rename: every data file new, the sidecar old.
+    for (const auto& [file, bytes] : newSet)
+        if (file != names.sidecar) test::writeBytes(file, bytes);
+    EXPECT_EQ(readError(f.sidecar()),
+              names.foreground + ": the foreground was written by another write (generation " + newGeneration + ")" + torn);
+    // Only the transport file is new: found too.
+    for (const auto& [file, bytes] : oldSet)
+        if (file != names.transportOut) test::writeBytes(file, bytes);
+    EXPECT_EQ(readError(f.sidecar()),
+              names.transportOut + ": the t̄_out was written by another write (generation " + newGeneration + ")" + torn);
+    // All old, or all new: read.
+    for (const auto& [file, bytes] : oldSet) test::writeBytes(file, bytes);
+    EXPECT_TRUE(sameBits(readLayers(f.sidecar()).layers.foreground, f.sel.layers.foreground));
+    for (const auto& [file, bytes] : newSet) test::writeBytes(file, bytes);
+    EXPECT_TRUE(sameBits(readLayers(f.sidecar()).layers.foreground, f.sel.layers.foreground));
+}
+
+TEST(LayersIo, Version1SetsAreStillReadAndEditedFilesWithoutAGenerationAreAccepted) {
+    Fixture f;
+    f.write(EnvmapLayout::Cube);
+    const LayersFiles names = layersFiles(f.base);
+    const auto stamped = snapshot(f.base);
+    // A version-1 set: no generation in the sidecar or the files.
+    for (const std::string& file : {names.foreground, names.background, names.mask, names.transportIn, names.transportOut}) {
+        EnvmapLayout layout = EnvmapLayout::None;
+        const ImageRgb img = readExr(file, &layout);
+        writeExr(file, img, layout, ExrPixelType::Float);
+        EXPECT_EQ(probeExr(file).strings.count(kLayersGenerationAttribute), 0u);
+    }
+    json side = readJson(f.sidecar());
+    side["version"] = 1;
+    side.erase("generation");
+    writeJson(f.sidecar(), side);
+    const LayersFromFiles back = readLayers(f.sidecar());
+    EXPECT_TRUE(sameBits(back.layers.foreground, f.sel.layers.foreground));
+    EXPECT_TRUE(sameBits(back.layers.background, f.sel.layers.background));
+    ASSERT_TRUE(back.layers.context);
+    expectSameContext(*back.layers.context, *f.sel.layers.context);
+    // A file of a version-2 write in a version-1 set is a torn set too.
+    test::writeBytes(names.background, stamped.at(names.background));
+    const std::string e = readError(f.sidecar());
+    EXPECT_EQ(e.rfind(names.background + ": the background was written by another write (generation ", 0), 0u) << e;
+    EXPECT_NE(e.find(" records (no generation): "), std::string::npos) << e;
+    // A version-2 set whose foreground an editor saved without the attribute reads.
+    for (const auto& [file, bytes] : stamped) test::writeBytes(file, bytes);
+    EnvmapLayout layout = EnvmapLayout::None;
+    const ImageRgb edited = readExr(names.foreground, &layout);
+    writeExr(names.foreground, edited, layout, ExrPixelType::Float);
+    EXPECT_TRUE(sameBits(readLayers(f.sidecar()).layers.foreground, f.sel.layers.foreground));
 }
 
 TEST(LayersIo, ReferencedFilesAreTheOnesRead) {
