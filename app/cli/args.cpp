@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/util/error.h"
+#include "core/util/frames.h"
 
 namespace envy::cli {
 
@@ -91,22 +92,28 @@ float Args::getFloat(const std::string& opt, float fallback) const {
 
 int parseFrameNumber(const std::string& option, const std::string& text, const std::string& whole) {
     size_t used = 0;
-    int v = 0;
+    long long v = 0;
     try {
-        v = std::stoi(text, &used);
+        v = std::stoll(text, &used);
+    } catch (const std::out_of_range&) {
+        // Digits, but more than a long long holds: out of range like any other large frame.
+        throw Error(option, "frame " + text + " is out of range (" + allowedFrames() + ")");
     } catch (const std::exception&) {
         used = 0;
     }
     if (text.empty() || used != text.size())
         throw Error(option, std::string("expected ") + (option == "--frame" ? "a frame number" : "A-B or A (frame numbers)") +
                                 ", got '" + whole + "'");
-    return v;
+    if (const std::string why = frameProblem(v); !why.empty())
+        throw Error(option, why);
+    return int(v);
 }
 
 std::pair<int, int> parseFrameRange(const std::string& s) {
     const size_t dash = s.find('-', 1);
     const int first = parseFrameNumber("--frames", dash == std::string::npos ? s : s.substr(0, dash), s);
     const int last = dash == std::string::npos ? first : parseFrameNumber("--frames", s.substr(dash + 1), s);
+    // The range check all frame ranges share (core/util/frames.h); frames are in range here.
     if (last < first) throw Error("--frames", "the range " + s + " ends before it starts");
     return {first, last};
 }

@@ -34,8 +34,9 @@ private:
     bool help_ = false;
 };
 
-/// A frame number (an integer, possibly negative) given to \p option ("--frame"); \p whole
-/// is what the user typed, for the message. Throws envy::Error(option, …).
+/// A frame number (an integer, possibly negative, within ±kMaxFrame: core/util/frames.h)
+/// given to \p option ("--frame"); \p whole is what the user typed, for the message. Throws
+/// envy::Error(option, …).
 int parseFrameNumber(const std::string& option, const std::string& text, const std::string& whole);
 /// "A-B" or "A" given to --frames, as {A, B} ("-2--1" works: the separator is the first '-'
 /// that is not a leading sign). Throws envy::Error("--frames", …), also if B < A.

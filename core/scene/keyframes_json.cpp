@@ -3,12 +3,11 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/util/frames.h"
+
 namespace envy {
 
 namespace {
-
-/// Frames as graph files allow them (nodes/graph_validate.cpp).
-constexpr long long kMaxFrame = 100000000;
 
 std::string quotedList(std::span<const KeyedProperty> props) {
     std::string s;
@@ -93,9 +92,7 @@ std::vector<VecCurve> parseKeyframes(const JsonField& owner, std::span<const Key
         if (!k.has("frame")) k.fail("missing required key 'frame'");
         const JsonField frameField = k["frame"];
         const long long frame = frameField.asInteger();
-        if (std::llabs(frame) > kMaxFrame)
-            frameField.fail("frame " + std::to_string(frame) + " is out of range (frames are between -" +
-                            std::to_string(kMaxFrame) + " and " + std::to_string(kMaxFrame) + ")");
+        if (const std::string why = frameProblem(frame); !why.empty()) frameField.fail(why);
         if (i > 0 && frame == previous)
             frameField.fail("two keys on frame " + std::to_string(frame) + " (also " + previousAt + ")");
         if (i > 0 && frame < previous)

@@ -147,6 +147,14 @@ TEST(CliAnimation, FrameOptionErrors) {
                     {"--frame: expected a frame number, got 'x'"});
     expectUserError(box.run({"render", in.hop, "--env", in.sky, "--frames", "1-b"}),
                     {"--frames: expected A-B or A (frame numbers), got '1-b'"});
+    // Frames a loop would overflow on (issue 12: these ran until the disk was full).
+    const std::string range = " is out of range (frames are between -100000000 and 100000000)";
+    expectUserError(box.run({"precompute", in.hop, "--frame", "2147483647"}, 20),
+                    {"--frame: frame 2147483647" + range});
+    expectUserError(box.run({"render", in.hop, "--env", in.sky, "--frames", "2147483646-2147483647"}, 20),
+                    {"--frames: frame 2147483646" + range});
+    expectUserError(box.run({"render", in.hop, "--env", in.sky, "--frames", "1-99999999999999999999"}, 20),
+                    {"--frames: frame 99999999999999999999" + range});
     // A negative frame is a frame ("-2--1": from −2 to −1), held at the first key's scene.
     const CliRun r = box.run({"precompute", in.hop, "--frames", "-2--1"});
     expectSuccess(r);
