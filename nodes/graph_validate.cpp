@@ -1,10 +1,12 @@
 // Stage 3 of loading a graph file: report every problem, each with its JSON pointer and
 // the node it concerns (pbrt-v4's ReportUnused: a misspelled key is an error, never ignored).
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <set>
 
 #include "core/scene/json_check.h"
+#include "core/util/frames.h"
 #include "nodes/graph_file.h"
 #include "nodes/param_json.h"
 
@@ -55,8 +57,13 @@ private:
                 return;
             }
             const json& v = f[names[i]];
-            if (!v.is_number_integer() || std::abs(v.get<long long>()) > 100000000) {
+            if (!v.is_number_integer()) {
                 report(std::string("/frames/") + names[i], "", "expected an integer frame, found " + describeJson(v));
+                return;
+            }
+            // The one range check of frames (core/util/frames.h), as --frames has.
+            if (const std::string why = frameProblem(v.get<long long>()); !why.empty()) {
+                report(std::string("/frames/") + names[i], "", why);
                 return;
             }
             range[i] = v.get<long long>();
@@ -117,6 +124,7 @@ private:
                     if (const ParamSpec* s = specFor(it.key(), at)) value(*s, it.value(), at, id);
                 }
         }
+        outputs(*type, n, ptr, id);
         if (n.contains("keys")) {
             const json& keys = n["keys"];
             if (!keys.is_object()) {
@@ -131,6 +139,24 @@ private:
                     report(at, id, "parameter '" + it.key() + "' is both constant (in \"params\") and keyframed");
                 keyframes(*s, it.value(), at, id);
             }
+        }
+    }
+
+    /// Two nodes that write one file overwrite each other without a word: an error (issue 12).
+    /// Paths are compared as written, normalised ("out/./a.exr" is "out/a.exr").
+    void outputs(const NodeType& type, const json& n, const std::string& ptr, const std::string& id) {
+        for (const ParamSpec& s : type.params) {
+            if (s.type != ParamType::Path || !s.exclusiveOutput) continue;
+            const bool given = n.contains("params") && n["params"].is_object() && n["params"].contains(s.name);
+            const json* v = given ? &n["params"][s.name] : nullptr;
+            const std::string* def = std::get_if<std::string>(&s.defaultValue);
+            const std::string path = v ? (v->is_string() ? v->get<std::string>() : "") : (def ? *def : "");
+            if (path.empty()) continue;
+            const std::string key = std::filesystem::path(path).lexically_normal().string();
+            const std::string at = given ? ptr + "/params/" + escapePointer(s.name) : ptr;
+            if (auto [it, fresh] = outputs_.emplace(key, std::make_pair(id, at)); !fresh)
+                report(at, id, "writes '" + path + "', as node '" + it->second.first + "' does (" + it->second.second +
+                                   "): one would overwrite the other");
         }
     }
 
@@ -159,7 +185,7 @@ private:
                 report(kp + "/frame", id, "expected an integer frame, found " + (k.contains("frame") ? describeJson(k["frame"]) : "nothing"));
             else {
                 const long long f = k["frame"].get<long long>();
-                if (std::abs(f) > 100000000) report(kp + "/frame", id, "frame " + std::to_string(f) + " is out of range");
+                if (const std::string why = frameProblem(f); !why.empty()) report(kp + "/frame", id, why);
                 else if (i > 0 && f <= previous)
                     report(kp + "/frame", id, "keys must be in increasing frame order (frame " + std::to_string(f) + " after frame " +
                                                   std::to_string(previous) + ")");
@@ -268,6 +294,7 @@ private:
     std::vector<GraphDiagnostic> out_;
     std::map<std::string, std::string> nodePointers_;    ///< node id → pointer of its first definition
     std::map<std::string, const NodeType*> types_;       ///< node id → type, for known types
+    std::map<std::string, std::pair<std::string, std::string>> outputs_;  ///< file written → (node id, pointer)
 };
 
 }  // namespace

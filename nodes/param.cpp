@@ -1,7 +1,9 @@
 #include "nodes/param.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -188,7 +190,17 @@ std::string checkParamValue(const ParamSpec& spec, const ParamValue& v) {
             if (!b->json().is_object()) return "stroke data must be a JSON object";
             return spec.checkJson ? spec.checkJson(b->json()) : "";
         }
-        case ParamType::Path:
+        case ParamType::Path: {
+            const std::string* p = std::get_if<std::string>(&v);
+            if (!p) return expected;
+            if (spec.extensions.empty() || p->empty()) return "";
+            std::string ext = std::filesystem::path(*p).extension().string();
+            std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+            if (std::find(spec.extensions.begin(), spec.extensions.end(), ext) != spec.extensions.end()) return "";
+            std::string list;
+            for (const std::string& e : spec.extensions) list += (list.empty() ? "" : " or ") + e;
+            return "'" + *p + "' must end in " + list;
+        }
         case ParamType::String: return std::holds_alternative<std::string>(v) ? "" : expected;
     }
     return expected;

@@ -102,6 +102,13 @@ struct ParamSpec {
     double max = std::numeric_limits<double>::infinity();
     std::vector<std::string> choices;  ///< Enum
     PathRole pathRole = PathRole::Input;
+    /// Path: the extensions (lower case, with the dot) the file must have; empty: any. So a
+    /// Write to x.png is an error, not EXR bytes under a PNG name.
+    std::vector<std::string> extensions;
+    /// Path of role Output: a file (or set) that only this node writes, so that two nodes
+    /// naming one path are a validation error instead of overwriting each other silently;
+    /// false for folders nodes share (a transport cache).
+    bool exclusiveOutput = false;
     std::string doc;
     /// Strokes: extra validation of the document; returns "" if fine, else why not.
     std::function<std::string(const nlohmann::json&)> checkJson;

@@ -43,7 +43,8 @@ int runConvert(const std::vector<std::string>& argv) {
         map = rotateMap(map, eulerXyzDegrees(Vec3(r[0], r[1], r[2])));  // energy kept, suns never lost
     }
     const int height = args.getInt("--height", to == "latlong" && file.layout == EnvmapLayout::LatLong ? file.height : 0);
-    writeEnvMap(out, map, to == "cube" ? EnvmapLayout::Cube : EnvmapLayout::LatLong, height);
+    const EnvMapWritten written = writeEnvMap(out, map, to == "cube" ? EnvmapLayout::Cube : EnvmapLayout::LatLong, height);
+    if (!written.note().empty()) std::printf("note: %s\n", written.note().c_str());
     std::printf("wrote %s (%s, %s)\n", out.c_str(), to.c_str(),
                 to == "cube" ? (std::to_string(map.faceRes()) + "² per face").c_str()
                              : (std::to_string(2 * (height ? height : 2 * map.faceRes())) + "×" +

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <sstream>
 #include <string>
 
 #include "core/envmap/convert.h"
@@ -104,12 +106,30 @@ EnvMapFile readEnvMap(const std::string& path, int faceRes) {
 
 CubeMap loadEnvMap(const std::string& path, int faceRes) { return readEnvMap(path, faceRes).map; }
 
-void writeEnvMap(const std::string& path, const CubeMap& map, EnvmapLayout layout, int latLongHeight) {
-    if (layout == EnvmapLayout::Cube) {
-        writeExr(path, cubeToImage(map), EnvmapLayout::Cube);
-    } else {
-        writeExr(path, cubeToLatLong(map, latLongHeight).image(), EnvmapLayout::LatLong);
-    }
+std::string EnvMapWritten::note() const {
+    if (type == ExrPixelType::Half) return "";
+    std::ostringstream s;
+    s << valuesBeyondHalf << (valuesBeyondHalf == 1 ? " value" : " values") << " up to " << peak
+      << " exceed half floats' 65504: written as 32-bit float";
+    return s.str();
+}
+
+EnvMapWritten writeEnvMap(const std::string& path, const CubeMap& map, EnvmapLayout layout, int latLongHeight) {
+    const ImageRgb image =
+        layout == EnvmapLayout::Cube ? cubeToImage(map) : cubeToLatLong(map, latLongHeight).image();
+    // Half floats hold ±65504 (and ~3 significant digits, well within the 0.5% of ∫L dω the
+    // conversions keep); beyond, only float keeps the value.
+    constexpr float kHalfMax = 65504.0f;
+    EnvMapWritten w;
+    for (const Rgb& p : image.pixels)
+        for (int c = 0; c < 3; ++c) {
+            const float v = std::abs(p[c]);
+            w.peak = std::max(w.peak, v);
+            if (v > kHalfMax) ++w.valuesBeyondHalf;
+        }
+    w.type = w.valuesBeyondHalf > 0 ? ExrPixelType::Float : ExrPixelType::Half;
+    writeExr(path, image, layout == EnvmapLayout::Cube ? EnvmapLayout::Cube : EnvmapLayout::LatLong, w.type);
+    return w;
 }
 
 }  // namespace envy

@@ -4,6 +4,7 @@
 
 #include "core/envmap/cubemap.h"
 #include "core/envmap/latlong.h"
+#include "core/image/exr_io.h"
 
 namespace envy {
 
@@ -22,9 +23,21 @@ EnvMapFile readEnvMap(const std::string& path, int faceRes = 0);
 /// readEnvMap(path, faceRes).map
 CubeMap loadEnvMap(const std::string& path, int faceRes = 0);
 
+/// How writeEnvMap() stored a map's values.
+struct EnvMapWritten {
+    ExrPixelType type = ExrPixelType::Half;
+    size_t valuesBeyondHalf = 0;  ///< values beyond half floats' ±65504 (they make it float)
+    float peak = 0;               ///< the largest value written
+    /// "" for half, else "3 values up to 200000 exceed half floats' 65504: written as 32-bit
+    /// float" — the note the CLI and the Write node report.
+    std::string note() const;
+};
+
 /// Writes an EXR with the `envmap` attribute: a cube (N×6N, OpenEXR face layout) or a
 /// lat-long of \p latLongHeight rows (0: 2·faceRes). Atomic (temporary file + rename).
-void writeEnvMap(const std::string& path, const CubeMap& map, EnvmapLayout layout, int latLongHeight = 0);
+/// Values are stored as 16-bit half floats when every one fits (|v| ≤ 65504), else as 32-bit
+/// floats: a real sun is above 65504, and clamping it lost a third of ∫L dω (issue 12).
+EnvMapWritten writeEnvMap(const std::string& path, const CubeMap& map, EnvmapLayout layout, int latLongHeight = 0);
 
 /// The OpenEXR cube-map image (N wide, 6N tall; faces flipped as Imf::CubeMap::pixelPosition).
 ImageRgb cubeToImage(const CubeMap& map);

@@ -13,7 +13,10 @@ namespace {
 void declare(NodeDeclBuilder& b) {
     b.category("Output").doc("Writes the map to an EXR file; runs every time it is evaluated.").notCached();
     b.input("envmap", PortType::EnvMap);
-    b.addPath("file", PathRole::Output).describe("output EXR, relative to the graph file; '####' is the frame number");
+    ParamSpec& file = b.addPath("file", PathRole::Output)
+                          .describe("output EXR, relative to the graph file; '####' is the frame number");
+    file.extensions = {".exr"};
+    file.exclusiveOutput = true;
     b.addEnum("layout", {"latlong", "cube"}, "latlong").describe("OpenEXR envmap layout written");
     b.addInt("height", 0, 0, 16384).describe("lat-long rows (width is twice that); 0 picks 2·face resolution");
 }
@@ -27,7 +30,10 @@ void evaluate(EvalContext& ctx) {
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     const EnvmapLayout layout = ctx.getEnum("layout") == "cube" ? EnvmapLayout::Cube : EnvmapLayout::LatLong;
-    writeEnvMap(file, in->map(), layout, layout == EnvmapLayout::LatLong ? ctx.getInt("height") : 0);
+    const EnvMapWritten written =
+        writeEnvMap(file, in->map(), layout, layout == EnvmapLayout::LatLong ? ctx.getInt("height") : 0);
+    // Not a loss (float keeps every value), but the file is twice the size a user may expect.
+    if (!written.note().empty()) ctx.warn(written.note());
 }
 
 }  // namespace

@@ -24,8 +24,10 @@ std::string lowerExtension(const std::string& file) {
 void declare(NodeDeclBuilder& b) {
     b.category("Output").doc("Writes an image: .exr linear, .png through an OCIO display; runs every time.").notCached();
     b.input("image", PortType::Image);
-    b.addPath("file", PathRole::Output)
+    ParamSpec& file = b.addPath("file", PathRole::Output)
         .describe("output .exr (linear) or .png (display-encoded), relative to the graph file; '####' is the frame");
+    file.extensions = {".exr", ".png"};
+    file.exclusiveOutput = true;
     b.addPath("ocio_config", PathRole::Input).describe("OCIO config for PNGs; empty: $OCIO, else the project's");
     b.addString("display").describe("OCIO display; empty: the config's default");
     b.addString("view").describe("OCIO view; empty: the display's default");

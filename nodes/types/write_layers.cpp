@@ -22,7 +22,8 @@ void declare(NodeDeclBuilder& b) {
     b.addPath("file", PathRole::Output)
         .describe(
             "base name (out/shot.#### writes out/shot.0001.fg.exr, …), folder (out/layers/) or sidecar "
-            "(x.layers.json), relative to the graph file; '####' is the frame number");
+            "(x.layers.json), relative to the graph file; '####' is the frame number")
+        .exclusiveOutput = true;
     b.addEnum("layout", {"latlong", "cube"}, "latlong")
         .describe("OpenEXR envmap layout of Lf, Lb and the mask (cube reads back bit for bit)");
     b.addInt("height", 0, 0, 16384)

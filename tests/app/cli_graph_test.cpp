@@ -156,6 +156,9 @@ TEST(CliGraphRender, OutMovesRelativeWritesAndNodeSelectsWriters) {
     EXPECT_FALSE(fs::exists(box.file("elsewhere/out/render.0002.exr"))) << "--node names the only node evaluated";
     expectUserError(box.run({"render", "tiny.envy", "--node", "write_ev"}), {"tiny.envy", "no node 'write_ev'", "write_env"});
     expectUserError(box.run({"render", "tiny.envy", "--frames", "3-1"}), {"--frames", "ends before it starts"});
+    // Frames a loop would overflow on are refused before anything runs (issue 12).
+    expectUserError(box.run({"render", "tiny.envy", "--frames", "2147483646-2147483647"}, 20),
+                    {"--frames: frame 2147483646 is out of range"});
 }
 
 TEST(CliGraphRender, AFailingNodeIsNamedAndTheRestIsStillWritten) {
@@ -227,7 +230,9 @@ TEST(CliGraphRender, WriteImageRefusesOtherFormatsAndUnknownViewsNamingTheNode) 
     g.replace(g.find("out/render.####.png"), std::string("out/render.####.png").size(), "out/render.####.jpg");
     writeText(box.file("jpg.envy"), g);
     CliRun r = box.run({"render", "jpg.envy", "--node", "write_png"});
-    expectUserError(r, {"jpg.envy: node 'write_png':", "must end in .exr (linear) or .png"});
+    // Refused when the graph is validated, before anything runs.
+    expectUserError(r, {"jpg.envy:12:71: /nodes/5/params/file: node 'write_png': parameter 'file': "
+                        "'out/render.####.jpg' must end in .exr or .png"});
     g = kTinyGraph;
     g.replace(g.find(R"("out/render.####.png"})"), std::string(R"("out/render.####.png"})").size(),
               R"("out/render.####.png", "view": "NoSuchView"})");

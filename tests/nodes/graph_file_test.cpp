@@ -172,6 +172,15 @@ TEST(GraphValidation, UnknownNodeType) {
               "g.envy: /nodes/2/type: node 'sum': unknown node type 'test.Ad' (did you mean 'test.Add'?)");
 }
 
+// Issue 12: the one frame-range check (core/util/frames.h) is the graph file's too.
+TEST(GraphValidation, FramesBeyondTheLimitsAreRefused) {
+    EXPECT_EQ(problemOf("\"end\": 48", "\"end\": 2147483647"),
+              "g.envy: /frames/end: frame 2147483647 is out of range (frames are between -100000000 and 100000000)");
+    EXPECT_EQ(problemOf("\"start\": 1, \"end\": 48", "\"start\": -100000001, \"end\": 48"),
+              "g.envy: /frames/start: frame -100000001 is out of range (frames are between -100000000 and 100000000)");
+    EXPECT_EQ(problemOf("\"end\": 48", "\"end\": 48.5"), "g.envy: /frames/end: expected an integer frame, found the number 48.5");
+}
+
 TEST(GraphValidation, ProblemsSayLineAndColumn) {
     // Two problems in kFull (whose first line is a comment): each is located at its value,
     // counted here from the text independently of the loader.

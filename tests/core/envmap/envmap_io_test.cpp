@@ -111,3 +111,60 @@ TEST(EnvMapIo, SunsetSunWhereTheIndependentRendererFoundIt) {
 
 }  // namespace
 }  // namespace envy
+
+namespace envy {
+namespace {
+
+/// A dim sky (0.5) with a 2×2-texel sun at 2·10⁵ on face +Y: a real sun is above half's 65504.
+CubeMap skyWithSun(int n) {
+    CubeMap m(n, Rgb(0.5f));
+    for (int j = n / 2 - 1; j <= n / 2; ++j)
+        for (int i = n / 2 - 1; i <= n / 2; ++i) m.at(Face::PosY, i, j) = Rgb(2e5f, 1.8e5f, 1.5e5f);
+    return m;
+}
+
+// Issue 12: env maps were written as half floats, clamping the sun: ∫L dω lost 31% (41% as a
+// cube) against the 0.5% the conversions keep. Float is written wherever half would clip.
+TEST(EnvMapIo, ValuesBeyondHalfAreWrittenAsFloatAndKeepTheIntegral) {
+    TempDir dir;
+    const CubeMap sun = skyWithSun(16);
+    const Rgb truth = sun.integral();
+    for (EnvmapLayout layout : {EnvmapLayout::Cube, EnvmapLayout::LatLong}) {
+        const std::string file = dir.file(layout == EnvmapLayout::Cube ? "cube.exr" : "latlong.exr");
+        const EnvMapWritten w = writeEnvMap(file, sun, layout);
+        EXPECT_EQ(w.type, ExrPixelType::Float);
+        EXPECT_GT(w.valuesBeyondHalf, 0u);
+        if (layout == EnvmapLayout::Cube)  // 4 texels × 3 channels
+            EXPECT_EQ(w.note(), "12 values up to 200000 exceed half floats' 65504: written as 32-bit float");
+        for (const ExrChannelInfo& c : probeExr(file).channels) EXPECT_EQ(c.type, "float") << c.name;
+        // Float: the file holds exactly the image written, the sun included.
+        const ImageRgb written = layout == EnvmapLayout::Cube ? cubeToImage(sun) : cubeToLatLong(sun).image();
+        EXPECT_EQ(readExr(file).pixels, written.pixels);
+    }
+    // So ∫L dω survives: exactly as a cube, and as a lat-long within what resampling a 2×2-texel
+    // sun costs (clamping to 65504 lost 31% here).
+    const Rgb cubeIntegral = loadEnvMap(dir.file("cube.exr")).integral();
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(cubeIntegral[c], truth[c], 1e-5 * truth[c]) << "channel " << c;
+    const Rgb latlong = LatLongMap(readExr(dir.file("latlong.exr"))).integral();
+    const Rgb latlongTruth = cubeToLatLong(sun).integral();
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(latlong[c], latlongTruth[c], 1e-5 * latlongTruth[c]) << "channel " << c;
+    // The cube reads back exactly; its peak survives.
+    const CubeMap cube = loadEnvMap(dir.file("cube.exr"));
+    EXPECT_EQ(cube.at(Face::PosY, 8, 8), Rgb(2e5f, 1.8e5f, 1.5e5f));
+}
+
+TEST(EnvMapIo, MapsWithinHalfRangeStayHalf) {
+    TempDir dir;
+    CubeMap m(8, Rgb(0.25f));
+    m.at(Face::NegZ, 3, 3) = Rgb(65504.0f);  // half's largest value is kept exactly
+    const EnvMapWritten w = writeEnvMap(dir.file("h.exr"), m, EnvmapLayout::Cube);
+    EXPECT_EQ(w.type, ExrPixelType::Half);
+    EXPECT_EQ(w.valuesBeyondHalf, 0u);
+    EXPECT_EQ(w.peak, 65504.0f);
+    EXPECT_EQ(w.note(), "");
+    for (const ExrChannelInfo& c : probeExr(dir.file("h.exr")).channels) EXPECT_EQ(c.type, "half") << c.name;
+    EXPECT_EQ(loadEnvMap(dir.file("h.exr")).at(Face::NegZ, 3, 3), Rgb(65504.0f));
+}
+
+}  // namespace
+}  // namespace envy
