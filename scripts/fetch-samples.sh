@@ -7,14 +7,16 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 DEST="$ROOT/data/samples"
 STAMP="$DEST/.complete-v1"
 [ -f "$STAMP" ] && exit 0
+# shellcheck source=scripts/apt-lock.sh
+. "$ROOT/scripts/apt-lock.sh"
 
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK"
 if ! apt-get download blender-data libcgal-demo >/dev/null 2>&1; then
   echo "fetch-samples: apt-get update" >&2
-  if [ "$(id -u)" -eq 0 ]; then apt-get update -qq; else sudo apt-get update -qq; fi
-  apt-get download blender-data libcgal-demo
+  if [ "$(id -u)" -eq 0 ]; then APT_GET_PREFIX="" apt_get update -qq; else APT_GET_PREFIX=sudo apt_get update -qq; fi
+  apt_get download blender-data libcgal-demo
 fi
 for deb in ./*.deb; do dpkg -x "$deb" x; done
 

@@ -3,6 +3,8 @@
 # second run needs no network) and fetches the sample data. Sourced by run.sh/test.sh.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=scripts/apt-lock.sh
+. "$ROOT/scripts/apt-lock.sh"
 
 PACKAGES=(
   build-essential cmake pkg-config
@@ -11,16 +13,17 @@ PACKAGES=(
   googletest libbenchmark-dev libstb-dev xvfb xauth
 )
 
-as_root() {
-  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else
-    echo "setup: need root (or sudo) to run: $*" >&2; exit 1; fi
+# "" as root, "sudo" otherwise (the prefix apt_get runs apt-get with).
+root_prefix() {
+  if [ "$(id -u)" -eq 0 ]; then echo ""; elif command -v sudo >/dev/null; then echo "sudo"; else
+    echo "setup: need root (or sudo) to run apt-get" >&2; exit 1; fi
 }
 
 APT_UPDATED=0
 apt_update_once() {
   if [ "$APT_UPDATED" -eq 0 ]; then
     echo "setup: apt-get update" >&2
-    as_root apt-get update -qq
+    APT_GET_PREFIX="$(root_prefix)" apt_get update -qq
     APT_UPDATED=1
   fi
 }
@@ -34,7 +37,8 @@ done
 if [ "${#missing[@]}" -gt 0 ]; then
   echo "setup: installing ${missing[*]}" >&2
   apt_update_once
-  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+  APT_GET_PREFIX="$(root_prefix) env DEBIAN_FRONTEND=noninteractive" \
+    apt_get install -y --no-install-recommends "${missing[@]}"
 fi
 
 "$ROOT/scripts/fetch-samples.sh"

@@ -24,3 +24,6 @@ if(TARGET envy_gui)
   gtest_discover_tests(envy_gui_tests DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 120 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 endif()
+
+# scripts/apt-lock.sh (setup.sh, fetch-samples.sh) waits for another package manager's lock.
+add_test(NAME scripts.apt_lock_wait COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/apt_lock_test.sh)

@@ -101,6 +101,7 @@ TEST(MeshIo, MissingUnknownAndUnreadableFiles) {
     const std::string txt = dir.write("mesh.txt", "hello");
     EXPECT_EQ(meshError(txt), txt + ": unknown mesh format '.txt' (.off, .ply, .obj and .stl are read)");
     EXPECT_EQ(meshError(dir.path().string()), dir.path().string() + ": is a directory, not a mesh file");
+    EXPECT_EQ(meshError("/dev/zero"), "/dev/zero: is not a regular file, not a mesh file");
     const std::string junk = dir.write("junk.ply", "this is not a ply file\n");
     const std::string e = meshError(junk);
     EXPECT_EQ(e, junk + ":1: expected 'ply' as the first line, found 'this is not a ply file'");
