@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "core/util/error.h"
@@ -43,6 +44,15 @@ TEST(Strokes, MalformedJsonSaysLineAndColumn) {
         errorOf([] { parseStrokes("{\"in\": [\n  {\"points\": [[1, 2]],}\n]}", "bad.json"); });
     EXPECT_NE(msg.find("bad.json:2:"), std::string::npos) << msg;
     EXPECT_NE(msg.find("malformed stroke file"), std::string::npos) << msg;
+}
+
+// Issue 12: a number overflow printed nlohmann's "[json.exception.out_of_range.406]" with no
+// place, and a folder given as the stroke file said "syntax error".
+TEST(Strokes, NumberOverflowsAndFoldersAreLocatedErrors) {
+    EXPECT_EQ(errorOf([] { parseStrokes("{\"in\": [\n  {\"points\": [[1, 2e999]]}\n]}", "big.json"); }),
+              "big.json:2:19: malformed stroke file: the number 2e999 is beyond the range of a double (±1.8e308)");
+    const std::string dir = std::filesystem::temp_directory_path().string();
+    EXPECT_EQ(errorOf([&] { loadStrokes(dir); }), dir + ": is a folder, not a stroke file");
 }
 
 TEST(Strokes, StructuralErrorsNameTheJsonPath) {
