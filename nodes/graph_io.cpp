@@ -229,7 +229,7 @@ std::string graphToText(const GraphData& g, const std::string& fileDir) {
             }
             if (p.constant() == s.defaultValue) continue;
             ParamValue v = p.constant();
-            if (s.type == ParamType::Path) v = relativeTo(fileDir, resolvePath(g.baseDir, std::get<std::string>(v)));
+            if (s.type == ParamType::Path) v = pathForSave(g.baseDir, fileDir, std::get<std::string>(v));
             params[s.name] = ordered(paramToJson(s, v));
         }
         if (!params.empty()) nj["params"] = params;

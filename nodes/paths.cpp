@@ -42,6 +42,20 @@ std::string relativeTo(const std::string& baseDir, const std::string& path) {
     return rel.empty() ? abs.string() : rel.generic_string();
 }
 
+std::string pathForSave(const std::string& baseDir, const std::string& fileDir, const std::string& path) {
+    if (path.empty() || fs::path(path).is_absolute()) return path;
+    return relativeTo(fileDir, resolvePath(baseDir, path));
+}
+
+std::string pathForChosenFile(const std::string& baseDir, const std::string& chosen) {
+    const fs::path abs = fs::absolute(fs::path(chosen)).lexically_normal();
+    if (baseDir.empty()) return abs.string();
+    const fs::path rel = abs.lexically_relative(fs::absolute(fs::path(baseDir)).lexically_normal());
+    // Inside the folder: no step up. Outside (or on another root): absolute.
+    if (rel.empty() || *rel.begin() == "..") return abs.string();
+    return rel.generic_string();
+}
+
 std::string folderOf(const std::string& path) {
     return fs::absolute(fs::path(path)).lexically_normal().parent_path().string();
 }

@@ -20,6 +20,17 @@ std::string resolvePath(const std::string& baseDir, const std::string& path);
 /// when both lie under one root, else as an absolute path. Used when saving a graph.
 std::string relativeTo(const std::string& baseDir, const std::string& path);
 
+/// How a path parameter is written when a graph whose paths resolve against \p baseDir is
+/// saved into folder \p fileDir: an absolute \p path stays exactly as it is (a graph saved
+/// elsewhere still names /shots/maps/sky.exr), a relative one is rewritten relative to
+/// \p fileDir so that it names the same file from there. Empty stays empty.
+std::string pathForSave(const std::string& baseDir, const std::string& fileDir, const std::string& path);
+
+/// A file chosen in a file dialog (\p chosen, absolute) as a graph stores it: relative to
+/// \p baseDir when it lies inside that folder (the graph and its inputs move together),
+/// else absolute. An empty \p baseDir keeps \p chosen absolute.
+std::string pathForChosenFile(const std::string& baseDir, const std::string& chosen);
+
 /// The folder of file \p path, absolute and normalised ("" stays the current folder's).
 std::string folderOf(const std::string& path);
 
