@@ -19,8 +19,18 @@ endif()
 if(TARGET envy_gui)
   file(GLOB _gui_test_srcs CONFIGURE_DEPENDS gui/*.cpp)
   add_executable(envy_gui_tests ${_gui_test_srcs})
-  target_link_libraries(envy_gui_tests PRIVATE envy_gui GTest::gtest)
+  find_package(Qt5 COMPONENTS Test REQUIRED)  # QTest: key clicks through the shortcut map
+  target_link_libraries(envy_gui_tests PRIVATE envy_gui GTest::gtest Qt5::Test)
   target_compile_definitions(envy_gui_tests PRIVATE ENVY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(envy_gui_tests DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 120 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+  # Once on a real X server: Xvfb, started by the test itself (skipped, saying so, only when
+  # Xvfb is not installed). envylight-gui --screenshot is run as a user runs it.
+  add_executable(envy_gui_xcb_tests gui_xcb/xcb_screenshot_test.cpp)
+  target_link_libraries(envy_gui_xcb_tests PRIVATE envy_gui GTest::gtest)
+  target_compile_definitions(envy_gui_xcb_tests PRIVATE ENVY_GUI_BIN="$<TARGET_FILE:envylight-gui>")
+  add_dependencies(envy_gui_xcb_tests envylight-gui)
+  add_test(NAME gui_xcb_screenshot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gui_xcb/run_under_xvfb.sh $<TARGET_FILE:envy_gui_xcb_tests>)
+  set_tests_properties(gui_xcb_screenshot PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT QT_QPA_PLATFORM=xcb)
 endif()

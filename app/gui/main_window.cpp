@@ -23,6 +23,7 @@
 #include "app/gui/document.h"
 #include "app/gui/graph_view.h"
 #include "app/gui/param_panel.h"
+#include "app/gui/unsaved_prompt.h"
 #include "app/gui/viewer.h"
 
 namespace envy::gui {
@@ -51,21 +52,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     params_ = new ParamPanel(*doc_);
     viewer_ = new Viewer;
 
-    auto* left = new QSplitter(Qt::Vertical);
-    left->addWidget(viewer_);
-    left->addWidget(graphView_);
-    left->setStretchFactor(0, 3);
-    left->setStretchFactor(1, 2);
-    auto* scroll = new QScrollArea;
-    scroll->setWidget(params_);
-    scroll->setWidgetResizable(true);
-    scroll->setMinimumWidth(300);
-    auto* main = new QSplitter(Qt::Horizontal);
-    main->addWidget(left);
-    main->addWidget(scroll);
-    main->setStretchFactor(0, 3);
-    main->setStretchFactor(1, 1);
-    setCentralWidget(main);
+    buildPanes();  // window_layout.cpp
 
     evalLabel_ = new QLabel;
     statusBar()->addPermanentWidget(evalLabel_);
@@ -104,7 +91,6 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(viewer_, &Viewer::strokePainted, this,
             [this](const QString& g, const QVector<QPointF>& pts, double r) { addStroke(g, pts, r); });
 
-    resize(1280, 860);
     updateTitle();
     updateFrameRange();
     scheduleUpdate();
@@ -124,16 +110,24 @@ void MainWindow::buildMenus() {
     file->addAction("&New", this, [this] { onNew(); }, QKeySequence::New);
     file->addAction("&Open…", this, [this] { onOpen(); }, QKeySequence::Open);
     file->addAction("&Save", this, [this] { onSave(); }, QKeySequence::Save);
-    file->addAction("Save &As…", this, [this] { onSaveAs(); }, QKeySequence::SaveAs);
+    // Spelled out: QKeySequence::SaveAs and ::Redo are empty or differ on plain X11.
+    file->addAction("Save &As…", this, [this] { onSaveAs(); }, QKeySequence("Ctrl+Shift+S"));
     file->addSeparator();
     file->addAction("&Quit", this, [this] { close(); }, QKeySequence::Quit);
 
     QMenu* edit = menuBar()->addMenu("&Edit");
     undo_ = edit->addAction("&Undo", this, [this] { undo(); }, QKeySequence::Undo);
-    redo_ = edit->addAction("&Redo", this, [this] { redo(); }, QKeySequence::Redo);
+    redo_ = edit->addAction("&Redo", this, [this] { redo(); });
+    redo_->setShortcuts({QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")});
     connect(edit, &QMenu::aboutToShow, this, [this] {
         undo_->setEnabled(doc_->canUndo());
         redo_->setEnabled(doc_->canRedo());
+    });
+    // Enabled again once the menu closes, so that the shortcuts never meet a stale disabled
+    // action (undo() says when there is nothing to undo).
+    connect(edit, &QMenu::aboutToHide, this, [this] {
+        undo_->setEnabled(true);
+        redo_->setEnabled(true);
     });
 
     QMenu* node = menuBar()->addMenu("&Node");
@@ -147,6 +141,9 @@ void MainWindow::buildMenus() {
     graphView_->addAction(del);
     node->addAction(del);
     node->addAction("&Clear strokes", this, [this] { clearStrokes(); });
+
+    buildWindowMenu();      // window_layout.cpp
+    installAppShortcuts();  // app_shortcuts.cpp
 }
 
 void MainWindow::undo() {
@@ -273,6 +270,7 @@ void MainWindow::updatePreview() {
         viewer_->setImage({});
         viewer_->setError("Nothing to view: select a node with an Image output (Render), or press V on one.");
         scene_->setFailedNode("");
+        shownRevision_ = doc_->graph().revision();  // what the viewer says is this revision's
         return;
     }
     preview_->request(doc_->graph(), node, output, doc_->frame());
@@ -359,18 +357,23 @@ bool MainWindow::saveFile(const QString& path) {
     }
 }
 
-bool MainWindow::confirmDiscard() {
+bool MainWindow::settleUnsavedChanges() {
     if (!doc_->modified()) return true;
-    return QMessageBox::question(this, "Unsaved changes", "The graph has unsaved changes. Discard them?",
-                                 QMessageBox::Discard | QMessageBox::Cancel) == QMessageBox::Discard;
+    const QString name = doc_->path().empty() ? QString("untitled") : QFileInfo(qs(doc_->path())).fileName();
+    switch (askUnsavedChanges(this, name)) {
+        case UnsavedChoice::Save: return onSave();  // a cancelled Save As or a failed save keeps the graph open
+        case UnsavedChoice::Discard: return true;
+        case UnsavedChoice::Cancel: break;
+    }
+    return false;
 }
 
 void MainWindow::onNew() {
-    if (confirmDiscard()) doc_->newGraph();
+    if (settleUnsavedChanges()) doc_->newGraph();
 }
 
 void MainWindow::onOpen() {
-    if (!confirmDiscard()) return;
+    if (!settleUnsavedChanges()) return;
     const QString path = QFileDialog::getOpenFileName(this, "Open graph", QString(), "envyLight graphs (*.envy);;All files (*)");
     if (!path.isEmpty()) openFile(path);
 }
@@ -383,8 +386,9 @@ bool MainWindow::onSaveAs() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-    if (confirmDiscard()) e->accept();
-    else e->ignore();
+    if (!settleUnsavedChanges()) return e->ignore();
+    saveLayout();  // window_layout.cpp: only after rememberLayout()
+    e->accept();
 }
 
 }  // namespace envy::gui

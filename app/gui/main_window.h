@@ -14,8 +14,10 @@ class QAction;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QScrollArea;
 class QSlider;
 class QSpinBox;
+class QSplitter;
 
 namespace envy::gui {
 
@@ -64,10 +66,38 @@ public:
     void undo();
     void redo();
 
+    /// True when the viewer shows the evaluation of the graph's current revision (an image,
+    /// an error, or that there is nothing to view) and no evaluation is running.
+    bool evaluationSettled() const;
+
+    /// Hook for the map views (app/gui/view_options.cpp): how the viewer draws an EnvMap
+    /// output ("latlong" or "hemispheres") and which layers of a Layers output it shows
+    /// ("fg", "bg" or "sum"); "" leaves either as it is. Returns "" or why it is refused.
+    /// Given by `envylight-gui --map-view / --layer` (nodes/gui_args.h).
+    QString setViewOptions(const std::string& mapView, const std::string& layer);
+
+    /// The window's layout (app/gui/window_layout.cpp, sizes from nodes/gui_layout.h): the
+    /// default pane sizes for the window's current size (also Window → Restore default layout).
+    void restoreDefaultLayout();
+    /// Restores the layout the last session saved (QSettings "envyLight/envylight-gui"), and
+    /// saves it when this window closes. Without this call settings are neither read nor
+    /// written (screenshots and tests get the default layout).
+    void rememberLayout();
+    /// The splitters between the parameter panel and the rest, and the viewer and the graph.
+    QSplitter& mainSplitter() { return *mainSplit_; }
+    QSplitter& leftSplitter() { return *leftSplit_; }
+    QScrollArea& paramScroll() { return *paramScroll_; }
+
 protected:
     void closeEvent(QCloseEvent* e) override;
 
 private:
+    /// The panes and splitters (window_layout.cpp).
+    void buildPanes();
+    void buildWindowMenu();
+    void saveLayout() const;
+    /// Application-wide shortcuts (app/gui/app_shortcuts.h) for the menu actions.
+    void installAppShortcuts();
     void buildMenus();
     void buildToolBars();
     void buildDisplayBar();
@@ -83,8 +113,9 @@ private:
     void onPreview(const PreviewUpdate& u);
     void showError(const QString& title, const QString& text);
     void status(const QString& text);
-    /// True if there are no unsaved changes or the user agrees to drop them.
-    bool confirmDiscard();
+    /// True if there are no unsaved changes, or the user saved them or chose to drop them
+    /// (app/gui/unsaved_prompt.h: Save, the default, / Discard / Cancel).
+    bool settleUnsavedChanges();
     void onOpen();
     bool onSave();
     bool onSaveAs();
@@ -96,6 +127,10 @@ private:
     GraphView* graphView_;
     ParamPanel* params_;
     Viewer* viewer_;
+    QSplitter* mainSplit_ = nullptr;
+    QSplitter* leftSplit_ = nullptr;
+    QScrollArea* paramScroll_ = nullptr;
+    bool rememberLayout_ = false;
     QSlider* frameSlider_;
     QSpinBox* frameBox_;
     QDoubleSpinBox* radius_;

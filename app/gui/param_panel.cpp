@@ -1,11 +1,17 @@
 #include "app/gui/param_panel.h"
 
 #include <QCheckBox>
+#include <QColorDialog>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFormLayout>
+#include <QKeyEvent>
+#include <QPushButton>
+#include <QToolButton>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QFileInfo>
 #include <QLineEdit>
 #include <QSignalBlocker>
 #include <QSpinBox>
@@ -16,11 +22,14 @@
 #include <climits>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "app/gui/document.h"
+#include "nodes/color_swatch.h"
 #include "nodes/graph.h"
+#include "nodes/paths.h"
 
 namespace envy::gui {
 
@@ -33,8 +42,60 @@ QString qs(const std::string& s) { return QString::fromStdString(s); }
 /// Spin boxes need finite bounds; "unbounded" becomes ±1e9.
 double finite(double v) { return std::isfinite(v) ? v : (v < 0 ? -1e9 : 1e9); }
 
+/// A spin box as wide as a typical value, not as its range: Qt sizes a spin box for the
+/// text of its extreme values (±1e9 with four decimals), which pushed a colour's third box
+/// out of the panel. It grows with the panel and shrinks to a 5-digit value.
+template <class Base>
+class CompactSpinBox : public Base {
+public:
+    QSize sizeHint() const override { return {std::min(Base::sizeHint().width(), compactWidth() + 24), Base::sizeHint().height()}; }
+    QSize minimumSizeHint() const override {
+        return {std::min(Base::minimumSizeHint().width(), compactWidth()), Base::minimumSizeHint().height()};
+    }
+
+private:
+    /// A 5-digit value, the frame, and the arrows if shown.
+    int compactWidth() const {
+        return this->fontMetrics().horizontalAdvance("-0.0000") + (this->buttonSymbols() == QAbstractSpinBox::NoButtons ? 12 : 30);
+    }
+};
+
+/// Escape in a field puts back the graph's value instead of applying what was typed.
+class EscapeReverts : public QObject {
+public:
+    EscapeReverts(QWidget* field, std::function<void()> revert) : QObject(field), revert_(std::move(revert)) {
+        field->installEventFilter(this);
+    }
+    bool eventFilter(QObject*, QEvent* e) override {
+        if (e->type() == QEvent::ShortcutOverride || e->type() == QEvent::KeyPress) {
+            if (static_cast<QKeyEvent*>(e)->key() != Qt::Key_Escape) return false;
+            if (e->type() == QEvent::KeyPress) revert_();
+            e->accept();  // the field's, not a dialog's or the window's
+            return e->type() == QEvent::KeyPress;
+        }
+        return false;
+    }
+
+private:
+    std::function<void()> revert_;
+};
+
+/// The widgets in \p w (itself included) that take typed text: spin boxes (which get the keys
+/// of their inner line edit) and line edits of their own.
+std::vector<QWidget*> typedFields(QWidget* w) {
+    std::vector<QWidget*> out;
+    auto take = [&](QWidget* c) {
+        if (qobject_cast<QAbstractSpinBox*>(c)) out.push_back(c);
+        else if (qobject_cast<QLineEdit*>(c) && !qobject_cast<QAbstractSpinBox*>(c->parentWidget())) out.push_back(c);
+    };
+    take(w);
+    for (QWidget* c : w->findChildren<QWidget*>()) take(c);
+    return out;
+}
+
 QDoubleSpinBox* floatBox(double min, double max) {
-    auto* b = new QDoubleSpinBox;
+    auto* b = new CompactSpinBox<QDoubleSpinBox>;
+    b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
     b->setRange(finite(min), finite(max));
     b->setDecimals(4);
     b->setSingleStep(std::isfinite(max - min) && max - min <= 2 ? 0.01 : 0.1);
@@ -54,6 +115,8 @@ struct Triple {
         for (auto& b : boxes) {
             b = floatBox(min, max);
             b->setSingleStep(step);
+            // Three boxes share a row: no arrows (the arrow keys and the wheel still step).
+            b->setButtonSymbols(QAbstractSpinBox::NoButtons);
             h->addWidget(b);
         }
         const auto all = boxes;
@@ -90,6 +153,8 @@ ParamPanel::ParamPanel(Document& doc, QWidget* parent) : QWidget(parent), doc_(d
     title_->setWordWrap(true);
     outer->addWidget(title_);
     form_ = new QFormLayout;
+    form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    form_->setRowWrapPolicy(QFormLayout::WrapLongRows);
     outer->addLayout(form_);
     outer->addStretch(1);
 }
@@ -100,10 +165,18 @@ QWidget* ParamPanel::editor(const std::string& name) const {
 }
 
 void ParamPanel::showNode(const std::string& id) {
+    const Node* same = doc_.graph().data().findNode(id);
+    if (same && id == node_ && same->type == shownType_) {
+        // The same node again (an undo re-announces the selection): the widgets stay, so the
+        // focus stays in the field the user typed in.
+        refresh();
+        return;
+    }
     while (form_->rowCount() > 0) form_->removeRow(0);
     rows_.clear();
     const Node* n = doc_.graph().data().findNode(id);
     node_ = n ? id : std::string();
+    shownType_ = n ? n->type : nullptr;
     if (!n) {
         title_->setText("No node selected");
         return;
@@ -121,7 +194,8 @@ void ParamPanel::showNode(const std::string& id) {
                 break;
             }
             case ParamType::Int: {
-                auto* b = new QSpinBox;
+                auto* b = new CompactSpinBox<QSpinBox>;
+                b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
                 b->setRange(int(std::max(finite(spec.min), double(INT_MIN))), int(std::min(finite(spec.max), double(INT_MAX))));
                 b->setKeyboardTracking(false);
                 connect(b, qOverload<int>(&QSpinBox::valueChanged), this, [this, name](int v) { apply(name, v); });
@@ -147,7 +221,35 @@ void ParamPanel::showNode(const std::string& id) {
             }
             case ParamType::Color: {
                 Triple t(spec.min, spec.max, 0.01, [this, name](glm::dvec3 c) { apply(name, c); });
-                row.set = [boxes = t.boxes](const ParamValue& v) { Triple::show(boxes, std::get<glm::dvec3>(v)); };
+                // A swatch of the colour (nodes/color_swatch.h); clicking it opens a picker.
+                auto* swatch = new QToolButton;
+                swatch->setObjectName("swatch");
+                swatch->setToolTip("pick a colour (keeps an intensity above 1; type values above 1 in the boxes)");
+                swatch->setFixedSize(26, 22);
+                t.widget->layout()->addWidget(swatch);
+                auto shown = std::make_shared<glm::dvec3>(1.0);
+                connect(swatch, &QToolButton::clicked, this, [this, name, shown, swatch] {
+                    auto* dialog = new QColorDialog(this);
+                    dialog->setObjectName("colour-picker");
+                    dialog->setOption(QColorDialog::DontUseNativeDialog);
+                    dialog->setAttribute(Qt::WA_DeleteOnClose);
+                    dialog->setWindowTitle(QString("%1.%2").arg(qs(node_), qs(name)));
+                    const auto sw = swatchOf(*shown);
+                    dialog->setCurrentColor(QColor(sw[0], sw[1], sw[2]));
+                    const double scale = swatchScale(*shown);
+                    connect(dialog, &QColorDialog::colorSelected, this, [this, name, scale](const QColor& c) {
+                        apply(name, colourFromPicked({c.red(), c.green(), c.blue()}, scale));
+                    });
+                    dialog->open();
+                    (void)swatch;
+                });
+                row.set = [boxes = t.boxes, swatch, shown](const ParamValue& v) {
+                    const glm::dvec3 c = std::get<glm::dvec3>(v);
+                    Triple::show(boxes, c);
+                    *shown = c;
+                    const auto sw = swatchOf(c);
+                    swatch->setStyleSheet(QString("background-color: rgb(%1, %2, %3); border: 1px solid #555;").arg(sw[0]).arg(sw[1]).arg(sw[2]));
+                };
                 row.editor = t.widget;
                 break;
             }
@@ -175,6 +277,31 @@ void ParamPanel::showNode(const std::string& id) {
                 });
                 row.set = [e](const ParamValue& v) { e->setText(qs(std::get<std::string>(v))); };
                 row.editor = e;
+                if (spec.type == ParamType::Path) {
+                    // The field and a Browse… button; a chosen file is stored relative to
+                    // the graph's folder when inside it (nodes/paths.h: pathForChosenFile).
+                    row.widget = new QWidget;
+                    auto* h = new QHBoxLayout(row.widget);
+                    h->setContentsMargins(0, 0, 0, 0);
+                    h->addWidget(e, 1);
+                    auto* browse = new QPushButton("Browse…");
+                    browse->setObjectName("browse");
+                    browse->setToolTip("choose the file");
+                    h->addWidget(browse);
+                    connect(browse, &QPushButton::clicked, this, [this, name, e] {
+                        const std::string base = doc_.graph().data().baseDir;
+                        auto* dialog = new QFileDialog(this, QString("%1.%2").arg(qs(node_), qs(name)),
+                                                       QFileInfo(qs(resolvePath(base, e->text().toStdString()))).path());
+                        dialog->setObjectName("browse-dialog");
+                        dialog->setOption(QFileDialog::DontUseNativeDialog);
+                        dialog->setAttribute(Qt::WA_DeleteOnClose);
+                        dialog->setFileMode(QFileDialog::AnyFile);  // a writer's output may not exist yet
+                        connect(dialog, &QFileDialog::fileSelected, this, [this, name, base](const QString& f) {
+                            if (!f.isEmpty()) apply(name, pathForChosenFile(base, f.toStdString()));
+                        });
+                        dialog->open();
+                    });
+                }
                 break;
             }
             case ParamType::Strokes: {
@@ -189,7 +316,9 @@ void ParamPanel::showNode(const std::string& id) {
         row.editor->setToolTip(qs(spec.doc));
         row.label = new QLabel(qs(name));
         row.label->setToolTip(qs(spec.doc));
-        form_->addRow(row.label, row.editor);
+        // Escape in any typed field of the row shows the graph's value again, unapplied.
+        for (QWidget* field : typedFields(row.widget ? row.widget : row.editor)) new EscapeReverts(field, [this] { refresh(); });
+        form_->addRow(row.label, row.widget ? row.widget : row.editor);
         rows_[name] = std::move(row);
     }
     refresh();

@@ -14,6 +14,10 @@
 class QFormLayout;
 class QLabel;
 
+namespace envy::nodes {
+struct NodeType;
+}
+
 namespace envy::gui {
 
 class Document;
@@ -28,7 +32,8 @@ public:
     const std::string& node() const { return node_; }
     /// Sets every widget from the Graph (after a mutation or a frame change).
     void refresh();
-    /// The editor widget of parameter \p name (a QDoubleSpinBox for a float, …), or nullptr.
+    /// The editor widget of parameter \p name (a QDoubleSpinBox for a float, a QLineEdit for a
+    /// path or string, a row of three boxes for a colour, rotation or direction), or nullptr.
     QWidget* editor(const std::string& name) const;
 
     /// Sets \p param of the shown node through the Graph (setKey when it is keyframed);
@@ -41,12 +46,14 @@ signals:
 private:
     struct Row {
         QWidget* editor = nullptr;
+        QWidget* widget = nullptr;  ///< what the form shows when more than the editor (a path's field and Browse…)
         QLabel* label = nullptr;
         std::function<void(const nodes::ParamValue&)> set;  ///< shows a value without signalling
     };
 
     Document& doc_;
     std::string node_;
+    const nodes::NodeType* shownType_ = nullptr;  ///< the type the rows were built for
     QFormLayout* form_;
     QLabel* title_;
     std::map<std::string, Row> rows_;
