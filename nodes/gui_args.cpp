@@ -46,6 +46,12 @@ GuiArgs parseGuiArgs(int argc, const char* const* argv) {
             if (!w || !h) throw Error(arg, "'" + v + "' is not WxH with W and H whole numbers of pixels in [64, 16384]");
             a.width = *w;
             a.height = *h;
+        } else if (arg == "--scale") {
+            const std::string v = value();
+            char* end = nullptr;
+            a.scale = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !(a.scale > 0.0 && a.scale <= 1.0))
+                throw Error(arg, "'" + v + "' is not a factor in (0, 1]");
         } else if (arg == "--frame") {
             const std::string v = value();
             a.frame = wholeNumber(v, -1000000000L, 1000000000L);
@@ -87,6 +93,7 @@ std::string guiUsage() {
            "                     Exit status 0, or 2 with the error on stderr if the graph fails.\n"
            "                     Without a display it runs on Qt's offscreen platform.\n"
            "  --size WxH         the window's size in pixels (default 1600x1000, or the last one)\n"
+           "  --scale F          the PNG is the window scaled down by F in (0, 1] (smooth)\n"
            "  --frame F          start at frame F\n"
            "  --view NODE        the viewer shows NODE (as V on it)\n"
            "  --select NODE      select NODE: the parameter panel shows it\n"

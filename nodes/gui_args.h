@@ -12,6 +12,7 @@ struct GuiArgs {
     bool help = false;       ///< print usage and exit 0
     std::string screenshot;  ///< write the window to this PNG after the first evaluation and exit ("" for none)
     int width = 0, height = 0;  ///< --size WxH of the window (0: the default size)
+    double scale = 1.0;         ///< --scale F: the PNG is the window scaled by F, in (0, 1]
     std::optional<int> frame;   ///< --frame F
     std::string viewNode;       ///< --view NODE: the node the viewer shows
     std::string selectNode;     ///< --select NODE: the node selected (its parameters shown)

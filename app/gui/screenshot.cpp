@@ -4,6 +4,8 @@
 #include <QEventLoop>
 #include <QTimer>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "app/gui/document.h"
@@ -80,7 +82,11 @@ int runScreenshot(MainWindow& w, const nodes::GuiArgs& a) {
         std::fprintf(stderr, "envylight-gui: error: %s\n", error.toLocal8Bit().constData());
         return 2;
     }
-    if (!shot.save(QString::fromStdString(a.screenshot), "PNG")) {
+    QImage out = shot.convertToFormat(QImage::Format_RGB888);  // no alpha: smaller files
+    if (a.scale < 1.0)
+        out = out.scaled(std::max(1, int(std::lround(out.width() * a.scale))), std::max(1, int(std::lround(out.height() * a.scale))),
+                         Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+    if (!out.save(QString::fromStdString(a.screenshot), "PNG")) {
         std::fprintf(stderr, "envylight-gui: error: %s: cannot write the PNG\n", a.screenshot.c_str());
         return 1;
     }

@@ -8,6 +8,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QColorDialog>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFileDialog>
@@ -19,6 +20,7 @@
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
+#include <QSlider>
 #include <QSpinBox>
 #include <QSplitter>
 #include <QTest>
@@ -119,6 +121,8 @@ protected:
 // --- shortcuts ------------------------------------------------------------------------------
 
 TEST_F(ShellTest, UndoAndRedoKeysWorkWithTheFocusInEveryWidget) {
+    w_->resize(1600, 1000);  // every tool bar widget shown, none in an overflow menu
+    QApplication::processEvents();
     w_->document().select("env");
     ParamPanel& p = w_->paramPanel();
     auto* floatBox = qobject_cast<QDoubleSpinBox*>(p.editor("exposure"));
@@ -128,7 +132,8 @@ TEST_F(ShellTest, UndoAndRedoKeysWorkWithTheFocusInEveryWidget) {
     auto* rotationBox = p.editor("rotation")->findChild<QDoubleSpinBox*>();
     ASSERT_TRUE(rotationBox);
     const std::vector<QWidget*> widgets = {floatBox, intBox, pathField, rotationBox, &w_->viewer(),
-                                           w_->findChild<GraphView*>(), &w_->brushRadius(), &w_->viewerExposure()};
+                                           w_->findChild<GraphView*>(), &w_->brushRadius(), &w_->viewerExposure(),
+                                           &w_->viewerDisplay(), w_->findChild<QSlider*>()};
     double value = exposure();
     for (QWidget* widget : widgets) {
         ASSERT_TRUE(widget);

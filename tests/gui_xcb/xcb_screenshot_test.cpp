@@ -123,6 +123,10 @@ TEST_F(XcbScreenshot, WithoutADisplayHelpWorksAndAScreenshotFallsBackToOffscreen
     const GuiRun shot = runGui({path("graph.envy"), "--screenshot", path("offscreen.png"), "--size", "640x480"}, env);
     ASSERT_EQ(shot.exitCode, 0) << shot.stderrText.toStdString();
     EXPECT_EQ(QImage(path("offscreen.png")).size(), QSize(640, 480));
+    // --scale: the same window, downscaled (what docs/images/ are made with).
+    const GuiRun half = runGui({path("graph.envy"), "--screenshot", path("half.png"), "--size", "640x480", "--scale", "0.5"}, env);
+    ASSERT_EQ(half.exitCode, 0) << half.stderrText.toStdString();
+    EXPECT_EQ(QImage(path("half.png")).size(), QSize(320, 240));
     const GuiRun interactive = runGui({path("graph.envy")}, env);
     EXPECT_EQ(interactive.exitCode, 1);
     EXPECT_TRUE(interactive.stderrText.contains("no display")) << interactive.stderrText.toStdString();

@@ -40,6 +40,8 @@ TEST(GuiArgs, EveryScreenshotOptionIsRead) {
     EXPECT_EQ(a.screenshot, "out.png");
     EXPECT_EQ(a.width, 800);
     EXPECT_EQ(a.height, 600);
+    EXPECT_EQ(a.scale, 1.0);
+    EXPECT_EQ(parse({"--scale", "0.5"}).scale, 0.5);
     ASSERT_TRUE(a.frame);
     EXPECT_EQ(*a.frame, -3);
     EXPECT_EQ(a.viewNode, "env");
@@ -69,6 +71,9 @@ TEST(GuiArgs, BadArgumentsSayWhichAndWhy) {
     EXPECT_NE(errorOf({"--size", "800x"}), "");
     EXPECT_NE(errorOf({"--size", "10x10"}), "");     // too small to show anything
     EXPECT_NE(errorOf({"--size", "800x600x3"}), "");
+    EXPECT_EQ(errorOf({"--scale", "2"}), "--scale: '2' is not a factor in (0, 1]");
+    EXPECT_NE(errorOf({"--scale", "0"}), "");
+    EXPECT_NE(errorOf({"--scale", "0.5x"}), "");
     EXPECT_EQ(errorOf({"--frame", "1.5"}), "--frame: '1.5' is not a whole frame number");
     EXPECT_EQ(errorOf({"--map-view", "cube"}), "--map-view: 'cube' is not one of latlong, hemispheres");
     EXPECT_EQ(errorOf({"--layer", "both"}), "--layer: 'both' is not one of fg, bg, sum");
