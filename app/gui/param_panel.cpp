@@ -228,7 +228,7 @@ void ParamPanel::showNode(const std::string& id) {
                 swatch->setFixedSize(26, 22);
                 t.widget->layout()->addWidget(swatch);
                 auto shown = std::make_shared<glm::dvec3>(1.0);
-                connect(swatch, &QToolButton::clicked, this, [this, name, shown, swatch] {
+                connect(swatch, &QToolButton::clicked, this, [this, name, shown] {
                     auto* dialog = new QColorDialog(this);
                     dialog->setObjectName("colour-picker");
                     dialog->setOption(QColorDialog::DontUseNativeDialog);
@@ -241,7 +241,6 @@ void ParamPanel::showNode(const std::string& id) {
                         apply(name, colourFromPicked({c.red(), c.green(), c.blue()}, scale));
                     });
                     dialog->open();
-                    (void)swatch;
                 });
                 row.set = [boxes = t.boxes, swatch, shown](const ParamValue& v) {
                     const glm::dvec3 c = std::get<glm::dvec3>(v);
