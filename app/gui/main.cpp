@@ -1,5 +1,6 @@
 // envylight-gui [GRAPH.envy] [--screenshot PNG …]: the node-graph editor (docs/gui.md).
 #include <QApplication>
+#include <QStatusBar>
 
 #include <cstdio>
 #include <cstdlib>
@@ -57,8 +58,10 @@ int main(int argc, char** argv) {
             rc = envy::gui::runScreenshot(w, args);
         } else {
             w.rememberLayout();
-            if (const QString why = envy::gui::applyStartArgs(w, args); !why.isEmpty())
-                std::fprintf(stderr, "envylight-gui: %s\n", why.toLocal8Bit().constData());  // also shown in the window
+            if (const QString why = envy::gui::applyStartArgs(w, args); !why.isEmpty()) {
+                std::fprintf(stderr, "envylight-gui: %s\n", why.toLocal8Bit().constData());
+                w.statusBar()->showMessage(why);  // a graph that failed to load also has its message box
+            }
             w.show();
             rc = QApplication::exec();
         }
