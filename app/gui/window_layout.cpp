@@ -8,6 +8,7 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
+#include <QToolBar>
 
 #include "app/gui/graph_view.h"
 #include "app/gui/main_window.h"
@@ -89,7 +90,19 @@ void MainWindow::buildPanes() {
 
 void MainWindow::buildWindowMenu() {
     QMenu* window = menuBar()->addMenu("&Window");
-    window->addAction("&Restore default layout", this, [this] { restoreDefaultLayout(); });
+    window->addAction("&Restore default layout", this, [this] {
+        restoreDefaultLayout();
+        // The tool bars the user hid come back (only here: a tool bar the window shows only
+        // while it is needed is not forced on at start).
+        for (QToolBar* t : findChildren<QToolBar*>()) t->show();
+    });
+    // Every tool bar's show/hide toggle, listed when the menu opens (tool bars are added by
+    // several parts of the window).
+    QMenu* bars = window->addMenu("&Tool bars");
+    connect(bars, &QMenu::aboutToShow, this, [this, bars] {
+        bars->clear();
+        for (QToolBar* t : findChildren<QToolBar*>()) bars->addAction(t->toggleViewAction());
+    });
 }
 
 void MainWindow::restoreDefaultLayout() {

@@ -26,6 +26,7 @@
 #include <QTest>
 #include <QThread>
 #include <QTimer>
+#include <QToolBar>
 #include <QToolButton>
 
 #include <unistd.h>
@@ -360,9 +361,14 @@ TEST_F(ShellTest, TheDefaultLayoutGivesTheGraphRoomAndNoPaneCanVanish) {
     // Window → Restore default layout brings it back.
     QAction* restore = menuAction("&Restore default layout");
     ASSERT_TRUE(restore);
+    QToolBar* bar = w_->findChild<QToolBar*>("display");
+    ASSERT_TRUE(bar);
+    bar->toggleViewAction()->trigger();  // Window → Tool bars → Display, unticked
+    ASSERT_FALSE(bar->isVisible());
     restore->trigger();
     EXPECT_EQ(main.sizes(), QList<int>({want.leftWidth, want.paramsWidth}));
     EXPECT_EQ(left.sizes(), QList<int>({want.viewerHeight, want.graphHeight}));
+    EXPECT_TRUE(bar->isVisible());
 }
 
 TEST_F(ShellTest, TheLayoutIsRememberedBetweenSessionsInTheTestsOwnSettings) {
