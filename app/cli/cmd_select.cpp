@@ -105,7 +105,7 @@ int runSelect(const std::vector<std::string>& argv) {
     if (!warning.empty()) std::fprintf(stderr, "envylight: warning: %s\n", warning.c_str());
 
     const auto start = Clock::now();
-    const Selection sel = selectFeature(env, *transport, strokes, options);
+    const Selection sel = selectFeature(env, *transport, strokes, options, {}, &scene.camera);
     const double ms = msSince(start);
 
     const Layers& l = sel.layers;
@@ -124,7 +124,11 @@ int runSelect(const std::vector<std::string>& argv) {
         100.0 * luminance(fgEnergy) / std::max(1e-30f, luminance(total)), ctx.epsilon, ctx.epsScale,
         ctx.meanIntensity, ctx.meanAlbedo);
     std::printf("strokes: %zu in pixels, %zu out pixels; selection took %.1f ms (transport %s)\n",
-                ctx.in.pixels.size(), ctx.out.pixels.size(), ms, built ? "computed now" : "from the cache");
+                ctx.in.strokePixels, ctx.out.strokePixels, ms, built ? "computed now" : "from the cache");
+    // t̄ averages only what the strokes see of the scene (core/edit/stroke_transport.h).
+    for (const auto& [t, group] : {std::pair{&ctx.in, "in"}, std::pair{&ctx.out, "out"}})
+        if (const std::string note = droppedPixelsNote(*t, group); !note.empty())
+            std::fprintf(stderr, "envylight: warning: %s\n", note.c_str());
 
     const std::string dir = outDir + "/";
     writeEnvMap(dir + "fg.exr", l.foreground, layout);

@@ -149,7 +149,7 @@ Selection selectFromTransport(const CubeMap& env, StrokeTransport in, StrokeTran
 }
 
 Selection selectFeature(const CubeMap& env, const TransportSource& transport, const StrokeSet& strokes,
-                        const SelectOptions& options, ProgressFn progress) {
+                        const SelectOptions& options, ProgressFn progress, const Camera* camera) {
     const std::vector<uint32_t> inPixels =
         rasterizeGroup(strokes, "in", transport.width(), transport.height());
     const std::vector<uint32_t> outPixels =
@@ -159,8 +159,10 @@ Selection selectFeature(const CubeMap& env, const TransportSource& transport, co
         if (!progress) return {};
         return [&progress, offset](double f) { return progress(offset + 0.5 * f); };
     };
-    StrokeTransport tin = averageTransport(transport, inPixels, env.faceRes(), half(0.0));
-    StrokeTransport tout = averageTransport(transport, outPixels, env.faceRes(), half(0.5));
+    StrokeTransport tin =
+        averageTransport(transport, inPixels, env.faceRes(), half(0.0), camera, groupWhere(strokes, "in"));
+    StrokeTransport tout =
+        averageTransport(transport, outPixels, env.faceRes(), half(0.5), camera, groupWhere(strokes, "out"));
     return selectFromTransport(env, std::move(tin), std::move(tout), strokes, options, transport.key());
 }
 

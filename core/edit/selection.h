@@ -46,12 +46,14 @@ struct Selection {
 };
 
 /// Selects the feature marked by strokes.in / strokes.out on the image of \p transport.
-/// \p env is the map to split, at the edit resolution (128² per face by default). Throws
-/// envy::Error for bad strokes (see rasterizeStrokes()), a non-positive ρ̄, a black map,
-/// and for an empty selection, which it explains (the two strokes are lit by the same
-/// region of the map, §6) rather than returning silently.
+/// \p env is the map to split, at the edit resolution (128² per face by default); \p camera
+/// the scene's (averageTransport(): t̄ counts only what the strokes see of the scene; the
+/// pixels left out are counted in the context's in/out). Throws envy::Error for bad
+/// strokes (see rasterizeStrokes()), a stroke that sees no geometry, a non-positive ρ̄, a
+/// black map, and for an empty selection, which it explains (the two strokes are lit by
+/// the same region of the map, §6) rather than returning silently.
 Selection selectFeature(const CubeMap& env, const TransportSource& transport, const StrokeSet& strokes,
-                        const SelectOptions& options, ProgressFn progress = {});
+                        const SelectOptions& options, ProgressFn progress = {}, const Camera* camera = nullptr);
 
 /// The same from already-averaged stroke transport (what selectFeature() computes first;
 /// exposed for tests and for re-selecting with other options without re-reading rows).

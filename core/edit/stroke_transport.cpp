@@ -81,15 +81,68 @@ CubeMap transportDensity(std::span<const Rgb> rows, int n, int m) {
     return out;
 }
 
+namespace {
+
+/// What of a pixel's row is the scene's (see the header).
+struct PixelPart {
+    uint32_t pixel;
+    int32_t missTexel;  ///< −1: the row is all scene; else the light texel its misses saw
+    float missed;       ///< 1 − coverage: the weight the misses put on missTexel
+    float coverage;
+};
+
+}  // namespace
+
 StrokeTransport averageTransport(const TransportSource& transport, std::span<const uint32_t> pixels,
-                                 int editFaceRes, ProgressFn progress) {
-    if (pixels.empty()) throw Error("averageTransport: no pixels to average");
+                                 int editFaceRes, ProgressFn progress, const Camera* camera, const std::string& where) {
+    if (pixels.empty()) throw Error(where, "no pixels to average");
     const size_t count = transport.pixelCount();
-    for (uint32_t p : pixels)
+    if (camera && (camera->width != transport.width() || camera->height != transport.height()))
+        throw Error(where, "the camera's image is " + std::to_string(camera->width) + "x" +
+                               std::to_string(camera->height) + ", the transport's " +
+                               std::to_string(transport.width()) + "x" + std::to_string(transport.height()));
+    const CubeMap lightProbe(transport.lightFaceRes());  // texelIndexOf() at the rows' resolution
+    StrokeTransport out;
+    out.strokePixels = pixels.size();
+    std::vector<PixelPart> parts;
+    parts.reserve(pixels.size());
+    for (uint32_t p : pixels) {
         if (p >= count)
-            throw Error("averageTransport: pixel " + std::to_string(p) + " is outside the " +
-                        std::to_string(transport.width()) + "x" + std::to_string(transport.height()) +
-                        " image");
+            throw Error(where, "pixel " + std::to_string(p) + " is outside the " + std::to_string(transport.width()) +
+                                   "x" + std::to_string(transport.height()) + " image");
+        const float c = transport.pixel(p).coverage;
+        if (!(c > 0)) {
+            ++out.missedPixels;
+            continue;
+        }
+        if (c >= 1) {
+            parts.push_back({p, -1, 0.0f, 1.0f});
+            continue;
+        }
+        // An edge pixel: its missed sub-samples saw one light texel if its corner rays do.
+        if (!camera) {
+            ++out.unresolvedEdgePixels;
+            continue;
+        }
+        const float x = float(p % uint32_t(transport.width())), y = float(p / uint32_t(transport.width()));
+        const size_t j = lightProbe.texelIndexOf(camera->rayDirection(x, y));
+        const bool oneTexel = lightProbe.texelIndexOf(camera->rayDirection(x + 1, y)) == j &&
+                              lightProbe.texelIndexOf(camera->rayDirection(x, y + 1)) == j &&
+                              lightProbe.texelIndexOf(camera->rayDirection(x + 1, y + 1)) == j;
+        if (!oneTexel) {
+            ++out.unresolvedEdgePixels;
+            continue;
+        }
+        parts.push_back({p, int32_t(j), 1.0f - c, c});
+    }
+    if (parts.empty())
+        throw Error(where, "none of the " + std::to_string(pixels.size()) +
+                               " pixels the strokes cover sees the scene (" + std::to_string(out.missedPixels) +
+                               " see only the environment map behind it" +
+                               (out.unresolvedEdgePixels ? ", " + std::to_string(out.unresolvedEdgePixels) +
+                                                           " are edge pixels whose sky part cannot be located"
+                                                     : std::string()) +
+                               "): draw them on the object");
     const size_t texels = transport.texelCount();
     const size_t floats = 3 * texels;
 
@@ -100,13 +153,18 @@ StrokeTransport averageTransport(const TransportSource& transport, std::span<con
     tbb::enumerable_thread_specific<Scratch> scratch([&] {
         return Scratch{std::vector<float>(floats + 8, 0.0f), std::vector<Rgb>(texels)};
     });
-    ProgressTracker tracker(std::move(progress), pixels.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels.size(), 8),
+    ProgressTracker tracker(std::move(progress), parts.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, parts.size(), 8),
                       [&](const tbb::blocked_range<size_t>& r) {
                           Scratch& s = scratch.local();
                           for (size_t q = r.begin(); q != r.end(); ++q) {
                               if (tracker.cancelled()) return;
-                              transport.readRow(pixels[q], s.row);
+                              const PixelPart& part = parts[q];
+                              transport.readRow(part.pixel, s.row);
+                              if (part.missTexel >= 0) {  // S_x = T_x − (1 − c)·e_j
+                                  Rgb& t = s.row[size_t(part.missTexel)];
+                                  t = glm::max(t - Rgb(part.missed), Rgb(0));
+                              }
                               const float* src = &s.row[0].x;
                               float* dst = s.sum.data();
                               size_t i = 0;
@@ -118,20 +176,36 @@ StrokeTransport averageTransport(const TransportSource& transport, std::span<con
                       });
     tracker.throwIfCancelled();
 
-    StrokeTransport out;
-    out.pixels.assign(pixels.begin(), pixels.end());
+    out.pixels.reserve(parts.size());
+    for (const PixelPart& part : parts) {
+        out.pixels.push_back(part.pixel);
+        out.coverage += double(part.coverage);
+    }
     out.lightFaceRes = transport.lightFaceRes();
     out.rows.assign(texels, Rgb(0));
     // Per-thread float partial sums (a few hundred rows each), combined in double.
     std::vector<double> total(floats, 0.0);
     for (const Scratch& s : scratch)
         for (size_t i = 0; i < floats; ++i) total[i] += s.sum[i];
-    const double inv = 1.0 / double(pixels.size());
+    const double inv = 1.0 / out.coverage;  // the mean over the sub-samples that hit
     for (size_t j = 0; j < texels; ++j)
         out.rows[j] =
             Rgb(float(total[3 * j] * inv), float(total[3 * j + 1] * inv), float(total[3 * j + 2] * inv));
     out.density = transportDensity(out.rows, out.lightFaceRes, editFaceRes);
     return out;
+}
+
+std::string droppedPixelsNote(const StrokeTransport& t, const std::string& group) {
+    const size_t dropped = t.missedPixels + t.unresolvedEdgePixels;
+    if (dropped == 0) return "";
+    std::string why;
+    if (t.missedPixels) why = std::to_string(t.missedPixels) + " see only the environment map";
+    if (t.unresolvedEdgePixels)
+        why += (why.empty() ? "" : ", ") + std::to_string(t.unresolvedEdgePixels) +
+               " are edge pixels whose sky part cannot be located (it spans light texels)";
+    return std::to_string(dropped) + " of " + std::to_string(t.strokePixels) + " pixels of the " + group +
+           " strokes were left out of their average transport, which counts only what hits the scene (" + why +
+           ")";
 }
 
 CubeMap mapAtLightResolution(const CubeMap& map, int n) {

@@ -153,9 +153,12 @@ std::vector<uint32_t> rasterizeStrokes(const std::vector<Stroke>& strokes, int w
     return pixels;
 }
 
+std::string groupWhere(const StrokeSet& set, const char* group) {
+    return (set.source.empty() ? std::string("strokes") : set.source) + ": /" + group;
+}
+
 std::vector<uint32_t> rasterizeGroup(const StrokeSet& set, const char* group, int width, int height) {
-    const std::string where = (set.source.empty() ? std::string("strokes") : set.source) + ": /" + group;
-    return rasterizeStrokes(groupOf(set, group), width, height, where);
+    return rasterizeStrokes(groupOf(set, group), width, height, groupWhere(set, group));
 }
 
 uint64_t hashStrokes(const StrokeSet& set) {

@@ -51,6 +51,8 @@ nlohmann::json strokesToJson(const StrokeSet& strokes);
 /// no pixel.
 std::vector<uint32_t> rasterizeStrokes(const std::vector<Stroke>& strokes, int width, int height,
                                        const std::string& where);
+/// Where errors about group \p group of \p set point: "SOURCE: /GROUP" ("strokes.json: /in").
+std::string groupWhere(const StrokeSet& set, const char* group);
 /// rasterizeStrokes() of one group of \p set, named "in", "out", "reference" or "target".
 std::vector<uint32_t> rasterizeGroup(const StrokeSet& set, const char* group, int width, int height);
 

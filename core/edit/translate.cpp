@@ -33,7 +33,8 @@ TranslationResult rotateBy(const Layers& layers, LayerTarget target, const Vec3&
 }  // namespace
 
 TranslationResult translateHighlight(const Layers& layers, const TransportSource& transport,
-                                     const StrokeSet& strokes, LayerTarget target, ProgressFn progress) {
+                                     const StrokeSet& strokes, LayerTarget target, ProgressFn progress,
+                                     const Camera* camera) {
     const int w = transport.width(), h = transport.height();
     const std::vector<uint32_t> ref = rasterizeGroup(strokes, "reference", w, h);
     const std::vector<uint32_t> tgt = rasterizeGroup(strokes, "target", w, h);
@@ -42,8 +43,10 @@ TranslationResult translateHighlight(const Layers& layers, const TransportSource
         if (!progress) return {};
         return [&progress, offset](double f) { return progress(offset + 0.5 * f); };
     };
-    return translateHighlight(layers, averageTransport(transport, ref, m, half(0)),
-                              averageTransport(transport, tgt, m, half(0.5)), target);
+    return translateHighlight(layers,
+                              averageTransport(transport, ref, m, half(0), camera, groupWhere(strokes, "reference")),
+                              averageTransport(transport, tgt, m, half(0.5), camera, groupWhere(strokes, "target")),
+                              target);
 }
 
 TranslationResult translateHighlight(const Layers& layers, const StrokeTransport& reference,
@@ -87,7 +90,10 @@ TranslationResult translateShadow(const Layers& layers, const TransportSource& t
     std::vector<Vec3> refPoints;
     for (uint32_t p : ref) {
         const PixelSample& s = transport.pixel(p);
-        if (!s.hit) continue;
+        if (!s.hit) {  // sees the map: no scene point to shadow
+            ++r.referenceMissed;
+            continue;
+        }
         refPoints.push_back(s.position);
         const Vec3 origin = s.position + light * far;
         float t = 0;
@@ -102,7 +108,11 @@ TranslationResult translateShadow(const Layers& layers, const TransportSource& t
         }
         if (blocked) ++r.occluderHits;
     }
-    if (refPoints.empty()) throw Error(where, "no pixel of the reference stroke sees the scene");
+    if (refPoints.empty())
+        throw Error(groupWhere(strokes, "reference"),
+                    "none of the " + std::to_string(ref.size()) +
+                        " pixels the strokes cover sees the scene (they see the environment map behind it): draw "
+                        "them on the shadow");
     if (r.occluderHits == 0)
         throw Error(where,
                     "the reference stroke is not in a shadow of the " + std::string(toString(target)) +
@@ -118,16 +128,20 @@ TranslationResult translateShadow(const Layers& layers, const TransportSource& t
         return glm::length(sum) > 0 ? glm::normalize(sum) : Vec3(0);
     };
     std::vector<Vec3> tgtPoints, tgtNormals;
+    size_t targetMissed = 0;
     for (uint32_t p : tgt) {
         const PixelSample& s = transport.pixel(p);
-        if (!s.hit) continue;
+        if (!s.hit) {
+            ++targetMissed;
+            continue;
+        }
         tgtPoints.push_back(s.position);
         tgtNormals.push_back(s.normal);
     }
     if (tgtPoints.empty())
-        throw Error(
-            where,
-            "impossible target: no pixel of the target stroke sees the scene, so no shadow can fall there");
+        throw Error(groupWhere(strokes, "target"),
+                    "impossible target: none of the " + std::to_string(tgt.size()) +
+                        " pixels the strokes cover sees the scene, so no shadow can fall there");
     const Vec3 from = meanDirection(refPoints), to = meanDirection(tgtPoints);
     if (glm::length(from) == 0 || glm::length(to) == 0)
         throw Error(where, "impossible target: the strokes' points coincide with the pivot");
@@ -149,6 +163,10 @@ TranslationResult translateShadow(const Layers& layers, const TransportSource& t
     }
     moved.pivot = r.pivot;
     moved.occluderHits = r.occluderHits;
+    moved.referencePixels = ref.size();
+    moved.targetPixels = tgt.size();
+    moved.referenceMissed = r.referenceMissed;
+    moved.targetMissed = targetMissed;
     moved.targetOccluded = float(blocked) / float(tgtPoints.size());
     if (blocked == 0)
         throw Error(where,

@@ -18,13 +18,17 @@ struct TranslationResult {
     Vec3 pivot{0};             ///< shadows: the mean occluder intersection
     size_t occluderHits = 0;   ///< shadows: reference rays that met an occluder
     float targetOccluded = 0;  ///< shadows: fraction of target points the moved light's ray finds blocked
+    size_t referencePixels = 0, targetPixels = 0;  ///< shadows: pixels the strokes cover
+    size_t referenceMissed = 0;  ///< shadows: reference pixels left out, seeing the map, not the scene
+    size_t targetMissed = 0;     ///< shadows: target pixels left out likewise
 };
 
 /// Highlights: ω_r, ω_t are the directions of maximum average transport (luminance of
-/// t̄, the exact rows at the edit resolution) of strokes.reference and strokes.target.
+/// t̄, the exact rows at the edit resolution, of what the strokes see of the scene:
+/// averageTransport() with \p camera) of strokes.reference and strokes.target.
 TranslationResult translateHighlight(const Layers& layers, const TransportSource& transport,
                                      const StrokeSet& strokes, LayerTarget target = LayerTarget::Foreground,
-                                     ProgressFn progress = {});
+                                     ProgressFn progress = {}, const Camera* camera = nullptr);
 /// The same from the strokes' averaged transports (averageTransport at the layer's face
 /// resolution), for callers that keep them: moving only the target stroke then reads only
 /// its rows.

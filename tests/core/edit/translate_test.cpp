@@ -145,7 +145,7 @@ TEST(TranslateShadow, ReportsImpossibleTargetsAndMissingShadows) {
     EXPECT_NE(message(s, *under).find("impossible target"), std::string::npos);
     // A target that sees only the environment.
     for (uint32_t p : rasterizeGroup(s, "target", sc.size, sc.size)) under->pixelMut(p).hit = false;
-    EXPECT_NE(message(s, *under).find("impossible target: no pixel of the target stroke sees the scene"),
+    EXPECT_NE(message(s, *under).find("impossible target: none of the"),
               std::string::npos);
 }
 
