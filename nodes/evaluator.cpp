@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "core/util/heap_reserve.h"
@@ -38,8 +39,30 @@ void hashFileStamp(Hasher& h, const std::string& path) {
 /// One evaluate() call: a graph, a frame, options, and the keys prepared so far.
 class EvalSession {
 public:
-    EvalSession(Evaluator& ev, const GraphData& g, int frame, const EvalOptions& opts)
-        : ev_(ev), g_(g), frame_(frame), opts_(opts) {}
+    EvalSession(Evaluator& ev, const GraphData& g, int frame, const EvalOptions& opts, EvalSession* root = nullptr)
+        : ev_(ev), g_(g), frame_(frame), opts_(opts), root_(root ? root : this) {}
+
+    /// The session of this evaluate() call at \p frame: inputs pulled at another frame than
+    /// the one evaluated (PortSpec::frameParam) are prepared and computed there, sharing the
+    /// evaluator's cache, so a node pulled at frame F has the key and result it has at F.
+    EvalSession& at(int frame) {
+        if (frame == frame_) return *this;
+        if (frame == root_->frame_) return *root_;
+        auto& slot = root_->others_[frame];
+        if (!slot) slot = std::make_unique<EvalSession>(ev_, g_, frame, opts_, root_);
+        return *slot;
+    }
+
+    /// The frame input \p in of a node with parameters \p params is pulled at.
+    int inputFrame(const NodeType& t, const PortSpec& in, const std::vector<ParamValue>& params) const {
+        if (in.frameParam.empty()) return frame_;
+        const int f = std::get<int>(params[size_t(t.paramIndex(in.frameParam))]);
+        return f == 0 ? g_.frames.start : f;  // 0: the graph's first frame
+    }
+    int inputFrame(const Node& n, int index) {
+        const PortSpec& in = n.type->inputs[size_t(index)];
+        return in.frameParam.empty() ? frame_ : inputFrame(*n.type, in, prepare(n.id).params);
+    }
 
     const Node& nodeOrThrow(std::string_view id) const {
         const Node* n = g_.findNode(id);
@@ -81,7 +104,7 @@ public:
         for (const PortSpec& in : t.inputs) {
             h.str(in.name);
             if (const Endpoint* src = g_.sourceOf({id, in.name})) {
-                const uint64_t upstream = prepare(src->node).key;
+                const uint64_t upstream = at(inputFrame(t, in, p.params)).prepare(src->node).key;
                 h.pod(upstream).str(src->port);
             } else {
                 h.str("-");
@@ -99,7 +122,7 @@ public:
     ValuePtr input(const Node& n, int index) {
         const Endpoint* src = g_.sourceOf({n.id, n.type->inputs[size_t(index)].name});
         if (!src) return nullptr;
-        auto outs = outputsOf(src->node);
+        auto outs = at(inputFrame(n, index)).outputsOf(src->node);
         const int port = nodeOrThrow(src->node).type->outputIndex(src->port);
         return (*outs)[size_t(port)];
     }
@@ -129,6 +152,8 @@ private:
     const EvalOptions& opts_;
     std::map<std::string, Prepared, std::less<>> prepared_;
     std::set<std::string> preparing_;
+    EvalSession* root_;  ///< the session evaluate() made; owns the others
+    std::map<int, std::unique_ptr<EvalSession>> others_;
 };
 
 namespace {
@@ -145,6 +170,7 @@ public:
     }
     /// Time spent pulling inputs (upstream nodes' evaluation), when the session is timed.
     std::chrono::steady_clock::duration upstream() const { return upstream_; }
+    int inputFrame(int index) const override { return s_.inputFrame(n_, index); }
     bool isConnected(int index) const override { return s_.connected(n_, index); }
     bool cancelled() const override { return s_.cancelled(); }
     void reportProgress(double f) override { s_.progress(n_.id, f); }

@@ -8,7 +8,10 @@
 /// types the frame as far as it matters (NodeType::frameKey), and the keys of the
 /// outputs feeding its inputs (OCIO's Processor::getCacheID, Natron's ImageKey). Keys are
 /// computed from the graph alone, before anything runs, so a parameter change re-runs exactly
-/// the nodes downstream of it, and changing a value back finds the old result.
+/// the nodes downstream of it, and changing a value back finds the old result. An input
+/// pulled at a fixed frame (PortSpec::frameParam: Select's scene at the frame its strokes
+/// were drawn on) is keyed and evaluated at that frame, so the node's result is the same at
+/// every frame evaluated unless its own parameters or its other inputs change with it.
 ///
 /// Threads: any number may evaluate at once (on the same or different snapshots). A node
 /// result that one thread is computing and another needs is computed once; the second

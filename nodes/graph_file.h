@@ -22,7 +22,7 @@ namespace envy::nodes {
 
 constexpr const char* kGraphFormat = "envylight-graph";
 /// The version this program writes, and the newest it reads.
-constexpr int kGraphVersion = 1;
+constexpr int kGraphVersion = 2;
 
 /// One problem in a graph file.
 struct GraphDiagnostic {
@@ -48,11 +48,13 @@ struct GraphMigration {
     int from;
     std::string summary;  ///< what changed, for the log and the docs
     std::function<void(nlohmann::json&)> apply;
+    /// The step only adds keys, so a JSON pointer into the upgraded document names the same
+    /// value in the old file's text: diagnostics can still say its line and column.
+    bool onlyAdds = false;
 };
 
-/// The steps from every older version to kGraphVersion, in order. Version 1 is the first
-/// format, so the list is empty today; a format change appends a step here and a fixture
-/// to tests/nodes/.
+/// The steps from every older version to kGraphVersion, in order (docs/graph-format.md
+/// lists them); a format change appends a step here and a fixture to tests/nodes/.
 const std::vector<GraphMigration>& graphMigrations();
 
 /// Stage 1: JSON text → document. // and /* */ comments are allowed (graphs are also written
@@ -65,6 +67,10 @@ nlohmann::json parseGraphText(const std::string& text, const std::string& source
 /// newer than \p target ("… was written by a newer envyLight …"), or no step leads on.
 int upgradeGraphJson(nlohmann::json& doc, const std::string& source,
                      const std::vector<GraphMigration>& steps = graphMigrations(), int target = kGraphVersion);
+
+/// Whether every step from \p version up to kGraphVersion only adds keys (GraphMigration::
+/// onlyAdds), so locateDiagnostics() may be given the text of a version-\p version file.
+bool upgradeKeepsPointers(int version, const std::vector<GraphMigration>& steps = graphMigrations());
 
 /// Stage 3: every problem of a current-version document (empty if none).
 std::vector<GraphDiagnostic> validateGraphJson(const nlohmann::json& doc, const std::string& source, const NodeRegistry& reg);

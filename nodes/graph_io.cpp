@@ -85,7 +85,7 @@ GraphData parseGraph(const std::string& text, const std::string& source, const s
     const int version = upgradeGraphJson(doc, source);
     std::vector<GraphDiagnostic> problems = validateGraphJson(doc, source, reg);
     if (!problems.empty()) {
-        if (version == kGraphVersion) locateDiagnostics(problems, text, source);
+        if (upgradeKeepsPointers(version)) locateDiagnostics(problems, text, source);
         throw GraphFileError(std::move(problems));
     }
     return buildGraph(doc, reg, baseDir);

@@ -1,5 +1,6 @@
 // Stages 1 and 2 of loading a graph file: parse (with positions for syntax errors and a
 // duplicate-key check nlohmann's DOM parser does not make) and upgrade.
+#include <algorithm>
 #include <set>
 
 #include "core/scene/json_check.h"
@@ -115,13 +116,52 @@ json parseGraphText(const std::string& text, const std::string& source) {
     throw Error(lineColumnOf(source, text, byte), msg);
 }
 
+namespace {
+
+/// Version 1 → 2: the nodes that read strokes drawn on the rendered image pull their scene
+/// at the frame the strokes were drawn on (§3.3), a new parameter "frame". A version-1
+/// file did not record that frame (its Select read the scene at every frame evaluated, so
+/// an animated camera or object changed the split from frame to frame); the upgrade pins
+/// its strokes to the graph's first frame, written out so the file says so. Malformed
+/// parts are left for validation to report.
+void upgradeFromVersion1(json& doc) {
+    int start = 1;
+    if (doc.contains("frames") && doc["frames"].is_object() && doc["frames"].contains("start") &&
+        doc["frames"]["start"].is_number_integer())
+        start = doc["frames"]["start"].get<int>();
+    if (!doc.contains("nodes") || !doc["nodes"].is_array()) return;
+    for (json& node : doc["nodes"]) {
+        if (!node.is_object() || !node.contains("type") || !node["type"].is_string()) continue;
+        const std::string type = node["type"].get<std::string>();
+        if (type != "envy.Select" && type != "envy.TranslateHighlight" && type != "envy.TranslateShadow") continue;
+        const bool keyed = node.contains("keys") && node["keys"].is_object() && node["keys"].contains("frame");
+        if (node.contains("params") && !node["params"].is_object()) continue;
+        if (keyed || (node.contains("params") && node["params"].contains("frame"))) continue;
+        node["params"]["frame"] = start;
+    }
+}
+
+}  // namespace
+
 const std::vector<GraphMigration>& graphMigrations() {
-    // Version 1 is the first graph format. When the format changes, bump kGraphVersion and
-    // append {N, "what changed", [](json& doc) { … }} that turns a version-N document into
-    // version N+1 (rename a parameter, split a node type, change a default by writing the
-    // old one explicitly), with a fixture of the old version in tests/nodes/.
-    static const std::vector<GraphMigration> steps;
+    // One step per version: {N, "what changed", f} turns a version-N document into version
+    // N+1 (rename a parameter, split a node type, change a default by writing the old one
+    // explicitly), with a fixture of the old version in tests/nodes/.
+    static const std::vector<GraphMigration> steps = {
+        {1,
+         "Select, TranslateHighlight and TranslateShadow read their scene at the frame their strokes were drawn on "
+         "(new parameter 'frame'); version-1 graphs get the graph's first frame",
+         upgradeFromVersion1, /*onlyAdds=*/true},
+    };
     return steps;
+}
+
+bool upgradeKeepsPointers(int version, const std::vector<GraphMigration>& steps) {
+    for (int at = version; at < kGraphVersion; ++at) {
+        const auto step = std::find_if(steps.begin(), steps.end(), [at](const GraphMigration& s) { return s.from == at; });
+        if (step == steps.end() || !step->onlyAdds) return false;
+    }
+    return true;
 }
 
 int upgradeGraphJson(json& doc, const std::string& source, const std::vector<GraphMigration>& steps, int target) {

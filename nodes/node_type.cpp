@@ -114,6 +114,12 @@ bool EvalContext::isConnected(std::string_view input) const {
     return host_.isConnected(i);
 }
 
+int EvalContext::inputFrame(std::string_view input) const {
+    const int i = type_.inputIndex(input);
+    if (i < 0) throw Error("internal: " + type_.id + " has no input '" + std::string(input) + "'");
+    return host_.inputFrame(i);
+}
+
 ValuePtr EvalContext::inputValue(std::string_view input) {
     const int i = type_.inputIndex(input);
     if (i < 0) throw Error("internal: " + type_.id + " has no input '" + std::string(input) + "'");

@@ -28,6 +28,11 @@ struct PortSpec {
     std::string name;  ///< identifier, unique among the type's inputs (resp. outputs)
     PortType type = PortType::EnvMap;
     bool optional = false;  ///< inputs only: may stay unconnected
+    /// Inputs only: if set, the name of an Int parameter of the node giving the frame this
+    /// input is pulled at, whatever frame the node is evaluated at; 0 stands for the graph's
+    /// first frame (GraphData::frames.start). Select's scene is pulled at the frame its
+    /// strokes were drawn on (§3.3: select once, on one frame; the edits apply at all).
+    std::string frameParam;
     std::string doc;
 
     PortSpec& describe(std::string text) {
@@ -36,6 +41,10 @@ struct PortSpec {
     }
     PortSpec& makeOptional() {
         optional = true;
+        return *this;
+    }
+    PortSpec& pulledAtFrameOf(std::string intParam) {
+        frameParam = std::move(intParam);
         return *this;
     }
 };
@@ -114,8 +123,12 @@ private:
 class EvalHost {
 public:
     virtual ~EvalHost() = default;
-    /// The value on input \p index (evaluating upstream on demand), or null if unconnected.
+    /// The value on input \p index (evaluating upstream on demand, at the frame
+    /// inputFrame(index)), or null if unconnected.
     virtual ValuePtr pullInput(int index) = 0;
+    /// The frame input \p index is pulled at: the frame evaluated, or for an input with a
+    /// PortSpec::frameParam the frame that parameter names.
+    virtual int inputFrame(int index) const = 0;
     /// Whether input \p index has an upstream connection (nothing is evaluated).
     virtual bool isConnected(int index) const = 0;
     virtual bool cancelled() const = 0;
@@ -138,6 +151,8 @@ public:
     const NodeType& type() const { return type_; }
 
     bool isConnected(std::string_view input) const;
+    /// The frame \p input is pulled at (see PortSpec::frameParam).
+    int inputFrame(std::string_view input) const;
     /// The value on \p input, or null if an optional input is unconnected. Throws envy::Error
     /// if a required input is unconnected.
     ValuePtr inputValue(std::string_view input);

@@ -65,6 +65,12 @@ void NodeRegistry::add(NodeType t) {
     checkNames(t.id, "parameter", namesOf(t.params));
     for (const PortSpec& p : t.outputs)
         if (p.optional) throw Error(t.id, "output '" + p.name + "' cannot be optional");
+    for (const PortSpec& p : t.inputs) {
+        if (p.frameParam.empty()) continue;
+        const ParamSpec* f = t.findParam(p.frameParam);
+        if (!f || f->type != ParamType::Int)
+            throw Error(t.id, "input '" + p.name + "' is pulled at the frame of '" + p.frameParam + "', which is not an Int parameter");
+    }
     for (const ParamSpec& p : t.params) {
         if (p.type == ParamType::Enum && p.choices.empty()) throw Error(t.id, "enum parameter '" + p.name + "' has no choices");
         const std::string why = checkParamValue(p, p.defaultValue);

@@ -6,12 +6,36 @@
 #include "core/edit/strokes.h"
 #include "core/prt/prt_cache.h"
 #include "core/transport/transport_cache.h"
+#include "nodes/evaluator.h"
 #include "nodes/resources.h"
 
 namespace envy::nodes {
 
 void addLayerParam(NodeDeclBuilder& b, const char* what) {
     b.addEnum("layer", {"foreground", "background"}, "foreground").describe(what);
+}
+
+PortSpec& addStrokeSceneInput(NodeDeclBuilder& b) {
+    return b.input("scene", PortType::Scene)
+        .pulledAtFrameOf("frame")
+        .describe("whose rendered image the strokes are drawn on, read at the strokes' frame");
+}
+
+std::shared_ptr<const SceneValue> strokeScene(EvalContext& ctx) {
+    const int frame = ctx.inputFrame("scene");
+    if (frame == ctx.frame()) return ctx.input<SceneValue>("scene");
+    try {
+        return ctx.input<SceneValue>("scene");
+    } catch (const NodeError& e) {
+        throw Error("the scene at frame " + std::to_string(frame) + ", the frame the strokes were drawn on (parameter 'frame'" +
+                    (ctx.getInt("frame") == 0 ? ": 0, the graph's first frame" : std::string()) + "), cannot be made: " + e.what());
+    }
+}
+
+void addStrokeFrameParam(NodeDeclBuilder& b) {
+    b.addInt("frame", 0, -1000000, 1000000)
+        .describe("the frame the strokes were drawn on, whose scene they read (0: the graph's first frame); "
+                  "the result is the same at every frame");
 }
 
 LayerTarget layerParam(const EvalContext& ctx) { return parseLayerTarget(ctx.getEnum("layer"), "layer"); }
@@ -46,16 +70,22 @@ std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene) {
     return std::shared_ptr<const RayTracer>(holder, &holder->tracer);
 }
 
-std::shared_ptr<const StrokeTransport> strokeTransport(const TransportSource& transport, std::vector<uint32_t> pixels,
-                                                       int editFaceRes, EvalContext& ctx) {
-    const uint64_t key = Hasher(5)
+std::shared_ptr<const StrokeTransport> strokeTransport(const SceneValue& scene, const TransportSource& transport,
+                                                       const StrokeSet& strokes, const char* group, int editFaceRes,
+                                                       EvalContext& ctx) {
+    const std::vector<uint32_t> pixels = rasterizeGroup(strokes, group, transport.width(), transport.height());
+    // The transport key covers the scene's content, its camera included.
+    const uint64_t key = Hasher(6)
                              .pod(transport.key())
                              .pod(editFaceRes)
                              .bytes(pixels.data(), pixels.size() * sizeof(uint32_t))
                              .digest();
-    return ctx.resources().acquire<StrokeTransport>(key, [&] {
-        return std::make_shared<const StrokeTransport>(averageTransport(transport, pixels, editFaceRes, ctx.progress()));
+    auto t = ctx.resources().acquire<StrokeTransport>(key, [&] {
+        return std::make_shared<const StrokeTransport>(averageTransport(transport, pixels, editFaceRes, ctx.progress(),
+                                                                        &scene.scene().camera, groupWhere(strokes, group)));
     });
+    if (const std::string note = droppedPixelsNote(*t, group); !note.empty()) ctx.warn(note);
+    return t;
 }
 
 std::shared_ptr<const SharpBackground> sceneBackground(const SceneValue& scene, int envFaceRes, EvalContext& ctx) {

@@ -15,11 +15,12 @@ namespace {
 void declare(NodeDeclBuilder& b) {
     b.category("Layers").doc("Splits the map into the layer that makes a sketched lighting feature and the rest (§3.1).");
     b.input("envmap", PortType::EnvMap).describe("the map to split, at the edit resolution");
-    b.input("scene", PortType::Scene).describe("whose rendered image the strokes are drawn on");
+    addStrokeSceneInput(b);
     b.output("layers", PortType::Layers);
     b.output("delta", PortType::EnvMap).describe("Δ as in the paper's Fig. 2: green where positive, red where negative");
     b.addStrokes("strokes").describe("{\"in\": [...], \"out\": [...]}: strokes in image pixels (core/edit/strokes.h)").checkJson =
         checkStrokesJson;
+    addStrokeFrameParam(b);
     b.addEnum("kind", {"auto", "highlight", "shadow"}, "auto")
         .describe("highlight (or diffuse gradient): Δ > ε; shadow: −Δ > ε; auto: by which stroke renders brighter");
     b.addEnum("channels", {"rgb", "luminance"}, "rgb").describe("a mask per channel (the paper) or one from luminance");
@@ -28,7 +29,7 @@ void declare(NodeDeclBuilder& b) {
 
 void evaluate(EvalContext& ctx) {
     auto env = ctx.input<EnvMapValue>("envmap");
-    auto scene = ctx.input<SceneValue>("scene");
+    auto scene = strokeScene(ctx);
     SelectOptions opts;
     opts.kind = parseFeatureKind(ctx.getEnum("kind"), "kind");
     opts.channels = parseChannelMode(ctx.getEnum("channels"), "channels");
@@ -37,9 +38,9 @@ void evaluate(EvalContext& ctx) {
     const StrokeSet strokes = strokesParam(ctx, "strokes");
     auto transport = sceneTransport(*scene, ctx);
     // selectFeature() split in two so the averaged rows of unchanged strokes are reused.
-    const int w = transport->width(), h = transport->height(), res = env->map().faceRes();
-    auto in = strokeTransport(*transport, rasterizeGroup(strokes, "in", w, h), res, ctx);
-    auto out = strokeTransport(*transport, rasterizeGroup(strokes, "out", w, h), res, ctx);
+    const int res = env->map().faceRes();
+    auto in = strokeTransport(*scene, *transport, strokes, "in", res, ctx);
+    auto out = strokeTransport(*scene, *transport, strokes, "out", res, ctx);
     Selection sel = selectFromTransport(env->map(), *in, *out, strokes, opts, transport->key());
     ctx.setOutput("delta", std::make_shared<EnvMapValue>(deltaView(sel.delta)));
     auto layers = LayersValue::make(std::move(sel.layers), std::make_shared<const CubeMap>(std::move(sel.mask)));

@@ -16,9 +16,10 @@ namespace {
 
 void declareCommon(NodeDeclBuilder& b) {
     b.input("layers", PortType::Layers);
-    b.input("scene", PortType::Scene).describe("whose rendered image the strokes are drawn on");
+    addStrokeSceneInput(b);
     b.output("layers", PortType::Layers);
     b.addStrokes("strokes").describe("{\"reference\": [...], \"target\": [...]}: strokes in image pixels").checkJson = checkStrokesJson;
+    addStrokeFrameParam(b);
     b.addFloat("amount", 1.0, 0.0, 1.0).describe("fraction of the rotation applied (slerp from none to all)");
     addLayerParam(b, "the layer moved");
 }
@@ -52,27 +53,34 @@ void output(EvalContext& ctx, const LayersValue& in, TranslationResult r,
 
 void evaluateHighlight(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
-    auto scene = ctx.input<SceneValue>("scene");
+    auto scene = strokeScene(ctx);
     const StrokeSet strokes = strokesParam(ctx, "strokes");
     auto transport = sceneTransport(*scene, ctx);
     // The strokes' averaged rows are kept (strokeTransport), so a change upstream or to one
     // stroke reads only what is new.
     const LayerTarget layer = layerParam(ctx);
     const int m = (layer == LayerTarget::Foreground ? in->foreground() : in->background()).faceRes();
-    const int w = transport->width(), h = transport->height();
-    auto ref = strokeTransport(*transport, rasterizeGroup(strokes, "reference", w, h), m, ctx);
-    auto tgt = strokeTransport(*transport, rasterizeGroup(strokes, "target", w, h), m, ctx);
+    auto ref = strokeTransport(*scene, *transport, strokes, "reference", m, ctx);
+    auto tgt = strokeTransport(*scene, *transport, strokes, "target", m, ctx);
     TranslationResult r = translateHighlight(in->toLayers(), *ref, *tgt, layer);
     output(ctx, *in, std::move(r), {std::move(ref), std::move(tgt)});
 }
 
 void evaluateShadow(EvalContext& ctx) {
     auto in = ctx.input<LayersValue>("layers");
-    auto scene = ctx.input<SceneValue>("scene");
+    auto scene = strokeScene(ctx);
     const StrokeSet strokes = strokesParam(ctx, "strokes");
     auto transport = sceneTransport(*scene, ctx);
     auto tracer = sceneTracer(*scene);
-    output(ctx, *in, translateShadow(in->toLayers(), *transport, *tracer, strokes, layerParam(ctx)));
+    TranslationResult r = translateShadow(in->toLayers(), *transport, *tracer, strokes, layerParam(ctx));
+    // Pixels that see the map have no scene point to shadow: they are left out, and said so.
+    auto note = [](size_t missed, size_t all, const char* group) {
+        return std::to_string(missed) + " of " + std::to_string(all) + " pixels of the " + group +
+               " strokes see only the environment map and were left out";
+    };
+    if (r.referenceMissed) ctx.warn(note(r.referenceMissed, r.referencePixels, "reference"));
+    if (r.targetMissed) ctx.warn(note(r.targetMissed, r.targetPixels, "target"));
+    output(ctx, *in, std::move(r));
 }
 
 }  // namespace

@@ -128,15 +128,17 @@ TEST(GraphFile, OtherFilesAreNotGraphs) {
 TEST(GraphFile, NewerFilesAreRefusedSayingSo) {
     EXPECT_EQ(problems(R"({"format": "envylight-graph", "version": 7, "nodes": []})"),
               std::vector<std::string>{"g.envy: /version: graph format version 7 was written by a newer envyLight; this one reads "
-                                       "versions up to 1 (please upgrade envyLight)"});
+                                       "versions up to 2 (please upgrade envyLight)"});
     EXPECT_EQ(problems(R"({"format": "envylight-graph", "version": 0, "nodes": []})"),
               std::vector<std::string>{"g.envy: /version: graph format version 0 does not exist (the first is 1)"});
 }
 
 TEST(GraphFile, MigrationsRunOneStepPerVersion) {
-    // Version 1 is the first format, so the real list is empty; the mechanism is exercised
-    // with synthetic steps: 1→2 renames parameter "gain" to "factor", 2→3 adds frames.
-    EXPECT_TRUE(graphMigrations().empty());
+    // The real list has one step per version before the current one.
+    ASSERT_EQ(graphMigrations().size(), size_t(kGraphVersion - 1));
+    for (int v = 1; v < kGraphVersion; ++v) EXPECT_EQ(graphMigrations()[size_t(v - 1)].from, v);
+    // The mechanism, with synthetic steps: 1→2 renames parameter "gain" to "factor", 2→3
+    // adds frames.
     const std::vector<GraphMigration> steps = {
         {2, "frames became required", [](json& d) { d["frames"] = {{"start", 1}, {"end", 1}}; }},
         {1, "gain renamed factor",
