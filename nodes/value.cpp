@@ -52,7 +52,15 @@ std::shared_ptr<const LayersValue> LayersValue::make(Layers&& layers, std::share
 
 std::shared_ptr<const LayersValue> LayersValue::withLayer(LayerTarget t, std::shared_ptr<const LinearMap> edited) const {
     const bool fg = t == LayerTarget::Foreground;
-    return std::make_shared<const LayersValue>(fg ? std::move(edited) : fg_, fg ? bg_ : std::move(edited), context_, mask_);
+    auto out = std::make_shared<LayersValue>(fg ? std::move(edited) : fg_, fg ? bg_ : std::move(edited), context_, mask_);
+    out->edited_ = true;
+    return out;
+}
+
+std::shared_ptr<const LayersValue> LayersValue::markedEdited() const {
+    auto out = std::make_shared<LayersValue>(*this);
+    out->edited_ = true;
+    return out;
 }
 
 std::shared_ptr<const LayersValue> LayersValue::withLayer(LayerTarget t, std::shared_ptr<const CubeMap> edited) const {

@@ -100,10 +100,16 @@ public:
     const std::shared_ptr<const LinearMap>& backgroundLinear() const { return bg_; }
     const std::shared_ptr<const LinearMap>& linear(LayerTarget t) const { return t == LayerTarget::Foreground ? fg_ : bg_; }
     /// These layers with layer \p t replaced by \p edited; the other layer (shared, not
-    /// copied), the context and the mask are kept.
+    /// copied), the context and the mask are kept, and the result is marked edited().
     std::shared_ptr<const LayersValue> withLayer(LayerTarget t, std::shared_ptr<const LinearMap> edited) const;
     std::shared_ptr<const LayersValue> withLayer(LayerTarget t, std::shared_ptr<const CubeMap> edited) const;
     const std::shared_ptr<const SelectionContext>& context() const { return context_; }
+    /// True when an edit (withLayer(), markedEdited()) made these layers from a split, so that
+    /// Lf + Lb is no longer the map the selection split: what FillIn refuses (see fill_in.cpp).
+    /// Select, ReadLayers and FillIn make unedited layers.
+    bool edited() const { return edited_; }
+    /// These layers, marked edited() (for an edit that builds its result anew).
+    std::shared_ptr<const LayersValue> markedEdited() const;
     /// Per channel, 1 where the selection moved a texel to the foreground; null if unknown.
     const std::shared_ptr<const CubeMap>& selectionMask() const { return mask_; }
     /// core/edit's Layers (a copy of both maps), for the edit operations.
@@ -118,6 +124,7 @@ private:
     std::shared_ptr<const SelectionContext> context_;
     std::shared_ptr<const CubeMap> mask_;
     std::vector<std::shared_ptr<const StrokeTransport>> held_;
+    bool edited_ = false;
 };
 
 /// Which part of the lighting an image shows (the paper's previews of Lf, Lb and L).

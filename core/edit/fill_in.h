@@ -19,7 +19,9 @@
 namespace envy {
 
 /// Fills \p layers' background inside \p mask (a Selection's mask: per channel, 1 =
-/// selected) and moves what the fill takes from the foreground back.
+/// selected) and moves what the fill takes from the foreground back. \p layers must be the
+/// selection's split as it made it (L = Lf + Lb the map it split): on edited layers the
+/// result is not the paper's Lb = min(L, L̂), which is why the FillIn node refuses them.
 Layers fillIn(const Layers& layers, const CubeMap& mask, ProgressFn progress = {});
 
 /// L̂ for every selected texel of every channel (0 elsewhere), the interpolant fillIn()

@@ -41,7 +41,7 @@ void output(EvalContext& ctx, const LayersValue& in, TranslationResult r,
     const double amount = ctx.getFloat("amount");
     std::shared_ptr<const LayersValue> out;
     if (amount >= 1.0) {
-        out = LayersValue::make(std::move(r.layers), in.selectionMask());
+        out = LayersValue::make(std::move(r.layers), in.selectionMask())->markedEdited();
     } else {
         const glm::quat q = glm::slerp(glm::quat(1, 0, 0, 0), glm::normalize(glm::quat_cast(r.rotation)), float(amount));
         const LayerTarget target = layerParam(ctx);

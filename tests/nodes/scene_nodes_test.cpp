@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/edit/fill_in.h"
 #include "core/edit/selection.h"
 #include "core/edit/strokes.h"
 #include "core/edit/translate.h"
@@ -305,6 +306,38 @@ TEST_F(SceneGraph, FillInKeepsTheSumAndSwapLosesTheMask) {
     graph_->connect({"sel", "layers"}, {"swap", "layers"});
     graph_->connect({"swap", "layers"}, {"fill2", "layers"});
     EXPECT_THROW(layers("fill2"), NodeError);
+}
+
+TEST_F(SceneGraph, FillInRefusesEditedLayersSayingWhyAndWorksRightAfterTheSplit) {
+    // Contrast α = 0 left the hole black: a fill of its layers broke Lb = min(L, L̂) (the
+    // hole stayed black), and before this check FillIn returned that silently.
+    graph_->addNode("envy.FillIn", "fill_after_contrast");
+    graph_->connect({"con", "layers"}, {"fill_after_contrast", "layers"});
+    graph_->addNode("envy.Brightness", "brighter");
+    graph_->addNode("envy.FillIn", "fill_after_brightness");
+    graph_->connect({"sel", "layers"}, {"brighter", "layers"});
+    graph_->connect({"brighter", "layers"}, {"fill_after_brightness", "layers"});
+    for (const char* id : {"fill_after_contrast", "fill_after_brightness"}) {
+        try {
+            layers(id);
+            FAIL() << id << " filled edited layers";
+        } catch (const NodeError& e) {
+            EXPECT_EQ(e.nodeId(), id);
+            EXPECT_NE(std::string(e.what()).find("the layers were edited after their selection"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("directly after the Select or Read Layers"), std::string::npos) << e.what();
+        }
+    }
+    // Right after the Select (and after another FillIn) it works, and Lb = min(L, L̂) holds.
+    graph_->addNode("envy.FillIn", "fill_twice");
+    graph_->connect({"fill", "layers"}, {"fill_twice", "layers"});
+    auto sel = layers("sel"), fill = layers("fill"), twice = layers("fill_twice");
+    const CubeMap hat = fillInInterpolant(sel->foreground() + sel->background(), *sel->selectionMask());
+    for (size_t k = 0; k < sel->foreground().texelCount(); ++k)
+        for (int c = 0; c < 3; ++c) {
+            const float l = sel->foreground()[k][c] + sel->background()[k][c];
+            if ((*sel->selectionMask())[k][c] > 0.5f) ASSERT_EQ(fill->background()[k][c], std::min(l, hat[k][c])) << k;
+            ASSERT_EQ(twice->background()[k][c], fill->background()[k][c]) << k;
+        }
 }
 
 TEST_F(SceneGraph, TranslateHighlightMovesTheLayerByTheAmountAsked) {
