@@ -16,6 +16,11 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
 option(ENVY_NATIVE "Tune for the build machine's CPU (-march=native)" ON)
 option(ENVY_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ENVY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (./test.sh --sanitize)" OFF)
+if(ENVY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/EnvyModule.cmake)

@@ -11,6 +11,7 @@ PACKAGES=(
   libvtk9-qt-dev libvtk9-dev libopenexr-dev libimath-dev openexr libopencolorio-dev
   libembree-dev libglm-dev nlohmann-json3-dev qtbase5-dev libtbb-dev libgtest-dev
   googletest libbenchmark-dev libstb-dev xvfb xauth
+  clang libclang-rt-14-dev
 )
 
 # "" as root, "sudo" otherwise (the prefix apt_get runs apt-get with).
