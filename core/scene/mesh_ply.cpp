@@ -125,7 +125,6 @@ PlyHeader parseHeader(const std::string& path, const std::string& bytes) {
             fail("the header has no 'end_header' line (end of file)");
         }
         size_t end = bytes.find('\n', pos);
-        // A header line longer than any real one is binary junk, not a header.
         if (end == std::string::npos) end = bytes.size();
         std::string_view line(bytes.data() + pos, end - pos);
         pos = end + 1;
