@@ -1,5 +1,6 @@
 #include "nodes/evaluator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -111,10 +112,28 @@ public:
     void progress(const std::string& id, double f) const {
         if (opts_.progress) opts_.progress(id, f);
     }
+    void stepStarted(const std::string& id, const std::string& step) const {
+        if (opts_.step) opts_.step(id, step);
+    }
     bool timed() const { return bool(opts_.timing); }
     void timing(const std::string& id, double ms) const { opts_.timing(id, ms); }
-    void warn(const std::string& id, const std::string& message) const {
+    /// Reports a warning and records it with every result being computed (they depend on it).
+    void warn(const std::string& id, const std::string& message) {
+        {
+            std::lock_guard lock(collectMu_);
+            for (Evaluator::Warnings* w : collecting_)
+                if (std::find(w->begin(), w->end(), std::make_pair(id, message)) == w->end()) w->emplace_back(id, message);
+        }
         if (opts_.warning) opts_.warning(id, message);
+    }
+    /// Reports again what the computation of the result under \p key warned.
+    void replayWarnings(uint64_t key) {
+        Evaluator::Warnings w;
+        {
+            std::lock_guard lock(ev_.inflightMu_);
+            if (auto it = ev_.warningsOf_.find(key); it != ev_.warningsOf_.end()) w = it->second;
+        }
+        for (const auto& [id, message] : w) warn(id, message);
     }
 
     Evaluator& evaluator() { return ev_; }
@@ -129,6 +148,8 @@ private:
     const EvalOptions& opts_;
     std::map<std::string, Prepared, std::less<>> prepared_;
     std::set<std::string> preparing_;
+    std::mutex collectMu_;
+    std::vector<Evaluator::Warnings*> collecting_;  // the results being computed, outermost first
 };
 
 namespace {
@@ -147,13 +168,20 @@ public:
     std::chrono::steady_clock::duration upstream() const { return upstream_; }
     bool isConnected(int index) const override { return s_.connected(n_, index); }
     bool cancelled() const override { return s_.cancelled(); }
-    void reportProgress(double f) override { s_.progress(n_.id, f); }
+    void reportProgress(double f, const std::string& step) override {
+        if (step != step_) {
+            step_ = step;
+            s_.stepStarted(n_.id, step);
+        }
+        s_.progress(n_.id, f);
+    }
     void warn(const std::string& message) override { s_.warn(n_.id, message); }
     SharedResources& resources() override { return s_.evaluator().resources(); }
 
 private:
     EvalSession& s_;
     const Node& n_;
+    std::string step_;
     std::chrono::steady_clock::duration upstream_{};
 };
 
@@ -171,6 +199,18 @@ std::shared_ptr<const NodeOutputs> EvalSession::compute(const Prepared& p) {
     SessionHost host(*this, n);
     EvalContext ctx(t, n.id, frame_, p.params, host);
     const auto t0 = std::chrono::steady_clock::now();
+    Evaluator::Warnings warnings;
+    {
+        std::lock_guard lock(collectMu_);
+        collecting_.push_back(&warnings);
+    }
+    struct StopCollecting {
+        EvalSession& s;
+        ~StopCollecting() {
+            std::lock_guard lock(s.collectMu_);
+            s.collecting_.pop_back();
+        }
+    } stop{*this};
     try {
         for (size_t i = 0; i < t.inputs.size(); ++i)
             if (!t.inputs[i].optional && !connected(n, int(i)))
@@ -180,6 +220,10 @@ std::shared_ptr<const NodeOutputs> EvalSession::compute(const Prepared& p) {
             if (!ctx.outputs()[i]) throw Error(t.id + " did not set its output '" + t.outputs[i].name + "'");
         if (timed())
             timing(n.id, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0 - host.upstream()).count());
+        if (!warnings.empty()) {
+            std::lock_guard lock(ev_.inflightMu_);
+            ev_.warningsOf_[p.key] = warnings;
+        }
     } catch (const NodeError&) {
         throw;  // an upstream node failed; it is named already
     } catch (const Cancelled&) {
@@ -202,6 +246,8 @@ std::shared_ptr<const NodeOutputs> EvalSession::outputsOf(const std::string& id)
             if (cacheable)
                 if (auto hit = ev_.cache_.find(p.key)) {
                     ev_.hits_.fetch_add(1, std::memory_order_relaxed);
+                    lock.unlock();
+                    replayWarnings(p.key);
                     return hit;
                 }
             if (auto it = ev_.inflight_.find(p.key); it != ev_.inflight_.end()) {
@@ -210,7 +256,9 @@ std::shared_ptr<const NodeOutputs> EvalSession::outputsOf(const std::string& id)
                 lock.unlock();
                 ev_.waits_.fetch_add(1, std::memory_order_relaxed);
                 try {
-                    return pending.get();
+                    auto outs = pending.get();
+                    replayWarnings(p.key);
+                    return outs;
                 } catch (const Cancelled&) {
                     // The thread computing it was cancelled, this one was not: compute it here.
                     if (cancelled()) throw;
@@ -244,6 +292,10 @@ std::shared_ptr<const NodeOutputs> EvalSession::outputsOf(const std::string& id)
                 for (const ValuePtr& v : *outs) bytes += v->sizeBytes();
                 ev_.cache_.insert(p.key, outs, bytes);
             }
+            // Forget the warnings of results the cache no longer holds, now and then.
+            if (ev_.warningsOf_.size() > 4096)
+                for (auto it = ev_.warningsOf_.begin(); it != ev_.warningsOf_.end();)
+                    it = ev_.cache_.contains(it->first) || ev_.inflight_.count(it->first) ? std::next(it) : ev_.warningsOf_.erase(it);
             ev_.inflight_.erase(p.key);
         }
         promise.set_value(outs);
@@ -287,6 +339,10 @@ bool Evaluator::isCached(const GraphData& g, std::string_view node, int frame) c
 
 void Evaluator::clearCache() {
     cache_.clear();
+    {
+        std::lock_guard lock(inflightMu_);
+        warningsOf_.clear();
+    }
     evaluations_ = hits_ = waits_ = failures_ = 0;
 }
 

@@ -24,6 +24,8 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "core/util/error.h"
 #include "nodes/graph.h"
@@ -62,7 +64,14 @@ struct EvalOptions {
     /// it pulled); called on the evaluating thread after the node finished. Nodes found in
     /// the cache do not run and are not reported.
     std::function<void(const std::string& node, double milliseconds)> timing;
-    /// Warnings of the nodes that run (node id, message); called on the evaluating thread.
+    /// The step a node's progress reports are now of (EvalContext::progress's name, e.g.
+    /// "transport precompute"), called before the first report of each new step.
+    std::function<void(const std::string& node, const std::string& step)> step;
+    /// Warnings of the nodes the asked output depends on (node id, message); called on the
+    /// evaluating thread. A result found in the cache (or computed by another thread) brings
+    /// back the warnings its computation gave, its upstream nodes' included, so every
+    /// evaluation of an output reports the same warnings, cached or not (a node's warning
+    /// badge does not vanish on the second look).
     std::function<void(const std::string& node, const std::string& message)> warning;
 };
 
@@ -115,6 +124,10 @@ private:
     SharedResources resources_;
     std::mutex inflightMu_;
     std::unordered_map<uint64_t, InFlight> inflight_;
+    /// The warnings each cached result's computation gave, upstream ones included (under
+    /// inflightMu_); only results that warned have an entry.
+    using Warnings = std::vector<std::pair<std::string, std::string>>;
+    std::unordered_map<uint64_t, Warnings> warningsOf_;
     std::atomic<uint64_t> evaluations_{0}, hits_{0}, waits_{0}, failures_{0};
 };
 

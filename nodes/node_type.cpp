@@ -172,10 +172,10 @@ void EvalContext::setOutput(std::string_view name, ValuePtr v) {
     outputs_[size_t(i)] = std::move(v);
 }
 
-ProgressFn EvalContext::progress() {
+ProgressFn EvalContext::progress(std::string step) {
     EvalHost* host = &host_;
-    return [host](double f) {
-        host->reportProgress(f);
+    return [host, step = std::move(step)](double f) {
+        host->reportProgress(f, step);
         return !host->cancelled();
     };
 }

@@ -119,7 +119,8 @@ public:
     /// Whether input \p index has an upstream connection (nothing is evaluated).
     virtual bool isConnected(int index) const = 0;
     virtual bool cancelled() const = 0;
-    virtual void reportProgress(double fraction) = 0;
+    /// \p step names what the fraction is of ("transport precompute"; "" when unnamed).
+    virtual void reportProgress(double fraction, const std::string& step) = 0;
     /// Something the user should know that is not an error (a clamped edit).
     virtual void warn(const std::string& message) = 0;
     virtual SharedResources& resources() = 0;
@@ -171,9 +172,10 @@ public:
     /// Outputs in declaration order (null where not set).
     const std::vector<ValuePtr>& outputs() const { return outputs_; }
 
-    /// A ProgressFn for long operations: reports the fraction and returns false once the
-    /// evaluation was cancelled (the operation then throws envy::Cancelled).
-    ProgressFn progress();
+    /// A ProgressFn for long operations: reports the fraction (of \p step, a name the GUI
+    /// shows: "transport precompute") and returns false once the evaluation was cancelled
+    /// (the operation then throws envy::Cancelled).
+    ProgressFn progress(std::string step = {});
     /// Throws envy::Cancelled if the evaluation was cancelled.
     void checkCancelled() const;
     /// Reports \p message to EvalOptions::warning (as "node 'id': message" in the CLI).

@@ -1,6 +1,8 @@
 #include "nodes/preview_session.h"
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 
 namespace envy::nodes {
 
@@ -105,8 +107,27 @@ PreviewResult PreviewSession::evaluate(const PreviewRequest& r, CancelToken& tok
     out.frame = r.frame;
     EvalOptions opts;
     opts.cancel = &token;
-    if (onProgress_) opts.progress = onProgress_;
-    opts.warning = [&out](const std::string& node, const std::string& message) { out.warnings.emplace_back(node, message); };
+    // The step each node's reports are of (EvalOptions::step comes first).
+    std::mutex stepMu;
+    std::map<std::string, std::string> steps;
+    if (onProgress_) {
+        opts.step = [&](const std::string& node, const std::string& step) {
+            std::lock_guard lock(stepMu);
+            steps[node] = step;
+        };
+        opts.progress = [&](const std::string& node, double f) {
+            ProgressReport report{node, {}, f};
+            {
+                std::lock_guard lock(stepMu);
+                if (auto it = steps.find(node); it != steps.end()) report.step = it->second;
+            }
+            onProgress_(r.revision, report);
+        };
+    }
+    opts.warning = [&out](const std::string& node, const std::string& message) {
+        const std::pair<std::string, std::string> w(node, message);
+        if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) out.warnings.push_back(w);
+    };
     const auto t0 = std::chrono::steady_clock::now();
     try {
         out.value = evaluator_.evaluate(*r.graph, r.node, r.output, r.frame, opts);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "nodes/evaluator.h"
+#include "nodes/progress_monitor.h"
 
 namespace envy::nodes {
 
@@ -43,14 +44,17 @@ struct PreviewResult {
     ValuePtr value;         ///< null on failure
     std::string error;      ///< the failure's message ("" on success)
     std::string errorNode;  ///< the node that failed (may be upstream of \ref node)
-    std::vector<std::pair<std::string, std::string>> warnings;  ///< (node id, message)
+    /// (node id, message) of every node the output depends on, once each, cached or not
+    /// (EvalOptions::warning).
+    std::vector<std::pair<std::string, std::string>> warnings;
     double milliseconds = 0;
 };
 
 class PreviewSession {
 public:
     using Callback = std::function<void(const PreviewResult&)>;
-    using Progress = std::function<void(const std::string& node, double fraction)>;
+    /// A report of the running evaluation, tagged with the revision of its request.
+    using Progress = std::function<void(uint64_t revision, const ProgressReport& report)>;
 
     /// \p evaluator outlives the session; \p onResult and \p onProgress run on the worker
     /// thread (progress also on workers of a node's parallel loops, never concurrently).

@@ -1,22 +1,32 @@
 #include "nodes/resources.h"
 
+#include "core/util/error.h"
+
 namespace envy::nodes {
 
 std::shared_ptr<const void> SharedResources::acquireErased(uint64_t key, std::type_index type,
                                                            const std::function<std::shared_ptr<const void>()>& make) const {
     const auto k = std::make_pair(key, type);
     std::promise<std::shared_ptr<const void>> promise;
-    {
+    for (;;) {
         std::unique_lock lock(mu_);
         Slot& slot = slots_[k];
         if (auto live = slot.value.lock()) return live;
         if (slot.pending.valid()) {
             auto pending = slot.pending;
             lock.unlock();
-            return pending.get();  // rethrows the maker's exception
+            try {
+                return pending.get();  // rethrows the maker's exception
+            } catch (const Cancelled&) {
+                // The maker's evaluation was cancelled, not necessarily this one (a preview
+                // and a background render share the scene's transport): make it here; \p make
+                // reports to this caller's progress, which throws if it is cancelled too.
+                continue;
+            }
         }
         slot.pending = promise.get_future().share();
         ++makes_;
+        break;
     }
     std::shared_ptr<const void> made;
     try {

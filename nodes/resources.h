@@ -27,7 +27,9 @@ public:
 
     /// Thread-safe (the store is logically const: it only memoizes).
     /// The resource of type T for \p key, made by \p make if no live one exists. If \p make
-    /// throws, every waiter gets the exception and the next request tries again.
+    /// throws, every waiter gets the exception and the next request tries again — except
+    /// envy::Cancelled: the maker's caller was cancelled, the waiters were not, so one of
+    /// them makes it instead.
     template <class T>
     std::shared_ptr<const T> acquire(uint64_t key, const std::function<std::shared_ptr<const T>()>& make) const {
         std::shared_ptr<const void> p = acquireErased(key, std::type_index(typeid(T)), [&]() -> std::shared_ptr<const void> { return make(); });

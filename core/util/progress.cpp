@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -27,6 +29,38 @@ bool ProgressTracker::advance(size_t n) {
 
 void ProgressTracker::throwIfCancelled() const {
     if (cancelled()) throw Cancelled();
+}
+
+void EtaEstimator::reset() { *this = EtaEstimator(); }
+
+void EtaEstimator::update(double fraction, double seconds) {
+    fraction = std::clamp(fraction, 0.0, 1.0);
+    if (!started_ || fraction < last_) {
+        started_ = true;
+        t0_ = seconds;
+        f0_ = fraction;
+    }
+    tLast_ = seconds;
+    last_ = fraction;
+}
+
+std::optional<double> EtaEstimator::secondsLeft(double now) const {
+    if (!started_) return std::nullopt;
+    if (last_ >= 1.0) return 0.0;
+    const double done = last_ - f0_, spent = tLast_ - t0_;
+    if (last_ < kMinFraction || done <= 0 || spent < kMinSeconds) return std::nullopt;
+    const double atLast = (1.0 - last_) * spent / done;
+    return std::max(0.0, atLast - std::max(0.0, now - tLast_));
+}
+
+std::string formatTimeLeft(double seconds) {
+    const long s = std::lround(std::max(0.0, seconds));
+    if (s < 1) return "almost done";
+    char buf[64];
+    if (s < 60) std::snprintf(buf, sizeof buf, "about %ld s left", s);
+    else if (s < 3600) std::snprintf(buf, sizeof buf, "about %ld min %ld s left", s / 60, s % 60);
+    else std::snprintf(buf, sizeof buf, "about %ld h %ld min left", s / 3600, (s % 3600) / 60);
+    return buf;
 }
 
 ProgressFn terminalProgress(const char* label) {

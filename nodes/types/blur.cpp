@@ -25,7 +25,7 @@ void evaluate(EvalContext& ctx) {
         return;
     }
     const LayerTarget target = layerParam(ctx);
-    auto blurred = std::make_shared<const CubeMap>(blurMap(in->linear(target)->map(), 1.0 / size, ctx.progress()));
+    auto blurred = std::make_shared<const CubeMap>(blurMap(in->linear(target)->map(), 1.0 / size, ctx.progress("blur")));
     ctx.setOutput("layers", in->withLayer(target, blurred));
 }
 

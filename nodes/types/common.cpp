@@ -34,7 +34,7 @@ struct TracerHolder {
 std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx) {
     return scene.resources().acquire<TransportSource>(kTransportSlot, [&]() -> std::shared_ptr<const TransportSource> {
         std::string warning;
-        auto cache = TransportCache::openOrBuild(scene.scene(), scene.cacheDir(), ctx.progress(), nullptr, &warning);
+        auto cache = TransportCache::openOrBuild(scene.scene(), scene.cacheDir(), ctx.progress("transport precompute"), nullptr, &warning);
         if (!warning.empty()) ctx.warn(warning);
         return cache;
     });
@@ -54,7 +54,7 @@ std::shared_ptr<const StrokeTransport> strokeTransport(const TransportSource& tr
                              .bytes(pixels.data(), pixels.size() * sizeof(uint32_t))
                              .digest();
     return ctx.resources().acquire<StrokeTransport>(key, [&] {
-        return std::make_shared<const StrokeTransport>(averageTransport(transport, pixels, editFaceRes, ctx.progress()));
+        return std::make_shared<const StrokeTransport>(averageTransport(transport, pixels, editFaceRes, ctx.progress("stroke transport")));
     });
 }
 
@@ -71,7 +71,7 @@ std::shared_ptr<const CompressedTransport> sceneCompressedTransport(const SceneV
     return scene.resources().acquire<CompressedTransport>(compressedSlot(settings), [&] {
         std::string warning;
         const std::string dir = scene.cacheDir().empty() ? TransportCache::defaultCacheDir() : scene.cacheDir();
-        auto c = std::make_shared<const CompressedTransport>(openOrBuild(*source, settings, dir, ctx.progress(), nullptr, &warning));
+        auto c = std::make_shared<const CompressedTransport>(openOrBuild(*source, settings, dir, ctx.progress("wavelet compression"), nullptr, &warning));
         if (!warning.empty()) ctx.warn(warning);
         return c;
     });

@@ -19,7 +19,7 @@ void evaluate(EvalContext& ctx) {
     if (!in->selectionMask())
         throw Error("the layers carry no selection mask: connect them from a Select (through edits of the foreground, "
                     "not through a Swap)");
-    ctx.setOutput("layers", LayersValue::make(fillIn(in->toLayers(), *in->selectionMask(), ctx.progress()), in->selectionMask()));
+    ctx.setOutput("layers", LayersValue::make(fillIn(in->toLayers(), *in->selectionMask(), ctx.progress("fill-in")), in->selectionMask()));
 }
 
 }  // namespace

@@ -2,12 +2,14 @@
 // threads and cancellation, on tiny maps through instrumented test node types.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include <chrono>
 
 #include <barrier>
 #include <thread>
+#include <vector>
 
 #include "nodes/evaluator.h"
 #include "test_types.h"
@@ -289,6 +291,61 @@ TEST_F(EvaluatorTest, ANodeTwoThreadsNeedAtOnceIsComputedOnce) {
     EXPECT_EQ(ev.stats().waits, 1u);
 }
 
+TEST_F(EvaluatorTest, WarningsComeBackWithCachedResultsUpstreamOnesIncluded) {
+    // c → w1 (warns) → a → w2 (warns): every evaluation of a reports w1's warning, and of
+    // w2 both, whether the nodes ran or came from the cache.
+    g.addNode("test.Const", "c");
+    g.addNode("test.Warn", "w1");
+    g.addNode("test.Add", "a");
+    g.addNode("test.Warn", "w2");
+    g.setParam("w1", "message", std::string("first"));
+    g.setParam("w2", "message", std::string("second"));
+    g.connect({"c", "envmap"}, {"w1", "envmap"});
+    g.connect({"w1", "envmap"}, {"a", "a"});
+    g.connect({"a", "envmap"}, {"w2", "envmap"});
+    using Seen = std::vector<std::pair<std::string, std::string>>;
+    auto warningsOf = [&](const char* node) {
+        Seen seen;
+        EvalOptions opts;
+        opts.warning = [&](const std::string& n, const std::string& m) { seen.emplace_back(n, m); };
+        ev.evaluate(g.data(), node, "envmap", 1, opts);
+        std::sort(seen.begin(), seen.end());  // the order nodes warn in is theirs
+        return seen;
+    };
+    EXPECT_EQ(warningsOf("a"), (Seen{{"w1", "first"}}));
+    EXPECT_EQ(runs()["w1"], 1);
+    EXPECT_EQ(warningsOf("a"), (Seen{{"w1", "first"}}));  // a from the cache
+    EXPECT_EQ(warningsOf("w2"), (Seen{{"w1", "first"}, {"w2", "second"}}));
+    EXPECT_EQ(warningsOf("w2"), (Seen{{"w1", "first"}, {"w2", "second"}}));
+    EXPECT_EQ(runs()["w1"], 1);
+    EXPECT_EQ(runs()["w2"], 1);
+    // A change below w1 that silences nothing: a re-runs, w1's warning still comes (cached w1).
+    g.setParam("a", "gain", 2.0);
+    EXPECT_EQ(warningsOf("w2"), (Seen{{"w1", "first"}, {"w2", "second"}}));
+    // A node that no longer warns is not reported from an old result.
+    g.disconnect({"a", "a"});
+    g.connect({"c", "envmap"}, {"a", "a"});
+    EXPECT_EQ(warningsOf("w2"), (Seen{{"w2", "second"}}));
+}
+
+TEST_F(EvaluatorTest, ProgressNamesTheStepItIsOf) {
+    g.addNode("test.Const", "src");
+    g.addNode("test.Slow", "slow");
+    g.setParam("slow", "ms", 5);
+    g.connect({"src", "envmap"}, {"slow", "envmap"});
+    std::vector<std::pair<std::string, std::string>> steps;
+    int reports = 0;
+    EvalOptions opts;
+    opts.step = [&](const std::string& node, const std::string& step) { steps.emplace_back(node, step); };
+    opts.progress = [&](const std::string&, double) {
+        EXPECT_EQ(steps.size(), 1u);  // the step is named before its first report
+        ++reports;
+    };
+    ev.evaluate(g.data(), "slow", "envmap", 1, opts);
+    EXPECT_EQ(steps, (std::vector<std::pair<std::string, std::string>>{{"slow", "slow work"}}));
+    EXPECT_GT(reports, 0);
+}
+
 TEST_F(EvaluatorTest, CancellationStopsALongNodeAndNothingIsCached) {
     g.addNode("test.Const", "src");
     g.addNode("test.Slow", "slow");
@@ -370,6 +427,33 @@ TEST(SharedResources, MadeOnceWhileAliveAndAgainAfter) {
     // A failing maker reaches the caller and is retried next time.
     EXPECT_THROW(res.acquire<int>(8, []() -> std::shared_ptr<const int> { throw Error("no transport"); }), Error);
     EXPECT_EQ(*res.acquire<int>(8, [] { return std::make_shared<const int>(1); }), 1);
+}
+
+TEST(SharedResources, AWaiterMakesTheResourceItselfWhenTheMakersCallerIsCancelled) {
+    // A preview starts the scene's transport and is cancelled; a render job waiting for the
+    // same transport must not see that cancellation: it makes the resource itself.
+    SharedResources res;
+    std::atomic<bool> waiterIn{false};
+    std::thread maker([&] {
+        EXPECT_THROW(res.acquire<int>(9,
+                                      [&]() -> std::shared_ptr<const int> {
+                                          while (!waiterIn) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                                          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                                          throw Cancelled();
+                                      }),
+                     Cancelled);
+    });
+    while (res.makeCount() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    int madeByWaiter = 0;
+    waiterIn = true;
+    auto v = res.acquire<int>(9, [&] {
+        ++madeByWaiter;
+        return std::make_shared<const int>(5);
+    });
+    maker.join();
+    EXPECT_EQ(*v, 5);
+    EXPECT_EQ(madeByWaiter, 1);
+    EXPECT_EQ(res.makeCount(), 2u);
 }
 
 }  // namespace

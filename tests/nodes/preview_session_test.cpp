@@ -155,3 +155,45 @@ TEST_F(PreviewSessionTest, CancelDropsThePendingRequestAndTheDestructorStopsTheR
 
 }  // namespace
 }  // namespace envy::nodes
+
+namespace envy::nodes {
+namespace {
+
+TEST_F(PreviewSessionTest, ProgressNamesNodeStepAndRequestAndWarningsComeOnceEach) {
+    // slow (40 ms, reporting) under a warning node read twice (a diamond): the reports carry
+    // the request's revision and the step; the warning is listed once, and again when the
+    // result is a cache hit.
+    g.setParam("slow", "ms", 40);
+    g.addNode("test.Warn", "warn");
+    g.connect({"slow", "envmap"}, {"warn", "envmap"});
+    g.disconnect({"gain", "a"});
+    g.connect({"warn", "envmap"}, {"gain", "a"});
+    g.connect({"warn", "envmap"}, {"gain", "b"});
+    std::mutex pm;
+    std::vector<std::pair<uint64_t, ProgressReport>> reports;
+    PreviewSession s(ev, collect, [&](uint64_t revision, const ProgressReport& r) {
+        std::lock_guard lock(pm);
+        reports.emplace_back(revision, r);
+    });
+    s.request(req("gain"));
+    s.waitIdle();
+    s.request(req("gain"));  // cached now
+    s.waitIdle();
+    const auto all = results();
+    ASSERT_EQ(all.size(), 2u);
+    for (const PreviewResult& r : all) {
+        ASSERT_TRUE(r.error.empty()) << r.error;
+        EXPECT_EQ(r.warnings, (std::vector<std::pair<std::string, std::string>>{{"warn", "careful"}}));
+    }
+    std::lock_guard lock(pm);
+    ASSERT_FALSE(reports.empty());
+    for (const auto& [revision, r] : reports) {
+        EXPECT_EQ(revision, g.revision());
+        EXPECT_EQ(r.node, "slow");
+        EXPECT_EQ(r.step, "slow work");
+    }
+    EXPECT_DOUBLE_EQ(reports.back().second.fraction, 1.0);
+}
+
+}  // namespace
+}  // namespace envy::nodes

@@ -112,13 +112,25 @@ inline void declareSlow(NodeDeclBuilder& b) {
 inline void evalSlow(EvalContext& ctx) {
     runs().hit(ctx.nodeId());
     auto in = ctx.input<EnvMapValue>("envmap");
-    ProgressFn progress = ctx.progress();
+    ProgressFn progress = ctx.progress("slow work");
     const int ms = ctx.getInt("ms");
     for (int i = 0; i < ms; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         if (!progress(double(i + 1) / ms)) throw Cancelled();
     }
     ctx.setOutput("envmap", in);
+}
+
+/// test.Warn: passes its input through and warns message (as Contrast warns of a clamped β).
+inline void declareWarn(NodeDeclBuilder& b) {
+    b.input("envmap", PortType::EnvMap);
+    b.output("envmap", PortType::EnvMap);
+    b.addString("message", "careful");
+}
+inline void evalWarn(EvalContext& ctx) {
+    runs().hit(ctx.nodeId());
+    ctx.warn(ctx.getString("message"));
+    ctx.setOutput("envmap", ctx.input<EnvMapValue>("envmap"));
 }
 
 /// test.Sink: no outputs, not cached; counts runs.
@@ -162,6 +174,7 @@ inline const NodeRegistry& testRegistry() {
         r.add("test.Fail", "Fail", declareFail, evalFail);
         r.add("test.Slow", "Slow", declareSlow, evalSlow);
         r.add("test.Sink", "Sink", declareSink, evalSink);
+        r.add("test.Warn", "Warn", declareWarn, evalWarn);
         r.add("test.AllParams", "AllParams", declareAllParams, evalAllParams);
         return r;
     }();
