@@ -5,27 +5,25 @@
 // for each frame"): for every frame, each sink node asked for (by default every node without
 // outputs — Write, WriteImage) is pulled through the evaluator, which computes only what it
 // depends on and reuses every result whose parameters did not change between frames.
-#include <chrono>
 #include <cstdio>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "app/cli/args.h"
-#include "core/edit/layers_io.h"
 #include "core/util/error.h"
 #include "core/util/heap_reserve.h"
 #include "core/util/progress.h"
 #include "nodes/evaluator.h"
 #include "nodes/graph_file.h"
 #include "nodes/paths.h"
+#include "nodes/render_job.h"
 
 namespace envy::cli {
 
@@ -33,41 +31,15 @@ using namespace envy::nodes;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 /// "3", "1-48" or "-2--1" → the inclusive range; throws on anything else.
 FrameRange parseFrames(const std::string& s) {
     const auto [first, last] = parseFrameRange(s);
     return FrameRange{first, last};
 }
 
-/// Replaces Path parameter \p param of node \p id with \p value (nodes are shared: copy, then swap in).
-void setPathParam(GraphData& g, const std::string& id, size_t param, std::string value) {
-    auto n = std::make_shared<Node>(*g.findNode(id));
-    n->params[param] = Param(ParamValue(std::move(value)));
-    g.nodes[id] = std::move(n);
-}
-
 /// The nodes rendered by default: sinks, i.e. types without outputs (Write, WriteImage,
 /// WriteLayers).
 bool isSink(const Node& n) { return n.type->outputs.empty(); }
-
-/// The files node \p n writes at \p frame: its Output paths, frame-expanded and resolved.
-std::vector<std::string> outputFiles(const GraphData& g, const Node& n, int frame) {
-    std::vector<std::string> out;
-    for (size_t i = 0; i < n.type->params.size(); ++i) {
-        const ParamSpec& s = n.type->params[i];
-        if (s.type != ParamType::Path || s.pathRole != PathRole::Output) continue;
-        const auto* raw = std::get_if<std::string>(&n.params[i].constant());
-        if (!raw || raw->empty()) continue;
-        std::string file = resolvePath(g.baseDir, expandFramePattern(*raw, frame));
-        // WriteLayers' path is a base name: its set is named by the sidecar.
-        if (n.type->id == "envy.WriteLayers") file = layersFiles(layersBaseName(file)).sidecar;
-        out.push_back(std::move(file));
-    }
-    return out;
-}
 
 std::string keyframedSummary(const ParamSpec& spec, const Param& p) {
     std::string s;
@@ -125,81 +97,44 @@ int runGraphRender(const std::vector<std::string>& argv) {
             if (std::find(targets.begin(), targets.end(), id) == targets.end()) targets.push_back(id);
         }
     } else {
-        for (const auto& [id, n] : g.nodes)
-            if (isSink(*n)) targets.push_back(id);
+        targets = renderTargets(g);
         if (targets.empty()) throw Error(path, "the graph has no Write, WriteImage or WriteLayers node (name one with --node ID)");
     }
 
     // --out: relative output paths resolve against DIR instead of the graph's folder; --cache:
-    // every Scene's transport cache goes to DIR. Both are rewritten as absolute paths, so the
-    // graph's baseDir (which input files resolve against) stays as it is.
-    const std::string outDir = args.has("--out") ? std::filesystem::absolute(args.get("--out")).lexically_normal().string() : "";
-    const std::string cacheDir = args.has("--cache") ? std::filesystem::absolute(args.get("--cache")).lexically_normal().string() : "";
-    std::vector<std::string> ids;
-    for (const auto& [id, n] : g.nodes) ids.push_back(id);
-    for (const std::string& id : ids) {
-        const Node& n = *g.findNode(id);
-        for (size_t i = 0; i < n.type->params.size(); ++i) {
-            const ParamSpec& s = n.type->params[i];
-            if (s.type != ParamType::Path) continue;
-            const auto* raw = std::get_if<std::string>(&n.params[i].constant());
-            if (!raw) continue;
-            if (!outDir.empty() && s.pathRole == PathRole::Output && !raw->empty() && std::filesystem::path(*raw).is_relative())
-                setPathParam(g, id, i, (std::filesystem::path(outDir) / *raw).lexically_normal().string());
-            else if (!cacheDir.empty() && s.name == "cache_dir" && n.type->id == "envy.Scene")
-                setPathParam(g, id, i, cacheDir);
-        }
-    }
+    // every Scene's transport cache goes to DIR (nodes/render_job.h).
+    g = withRenderFolders(std::move(g), args.get("--out", ""), args.get("--cache", ""));
 
+    // The frame loop is nodes/render_job's, shared with the GUI's Render… dialog.
     Evaluator evaluator;
     // One terminal bar per node, made on first report (map nodes keep the labels in place).
     std::map<std::string, std::pair<std::string, ProgressFn>> bars;
-    EvalOptions opts;
-    opts.progress = [&](const std::string& node, double fraction) {
-        auto it = bars.find(node);
+    RenderCallbacks callbacks;
+    callbacks.progress = [&](int, const ProgressReport& r) {
+        auto it = bars.find(r.node);
         if (it == bars.end()) {
-            it = bars.emplace(node, std::make_pair(node, ProgressFn())).first;
+            it = bars.emplace(r.node, std::make_pair(r.node, ProgressFn())).first;
             it->second.second = terminalProgress(it->second.first.c_str());
         }
-        if (it->second.second) it->second.second(fraction);
+        if (it->second.second) it->second.second(r.fraction);
     };
-    std::set<std::string> reported;  // a failing node is retried for each target; say it once
-    opts.warning = [&](const std::string& node, const std::string& message) {
-        const std::string line = path + ": node '" + node + "': " + message;
-        if (reported.insert("w" + line).second) std::fprintf(stderr, "envylight: warning: %s\n", line.c_str());
+    callbacks.warning = [&](const std::string& node, const std::string& message) {
+        std::fprintf(stderr, "envylight: warning: %s: node '%s': %s\n", path.c_str(), node.c_str(), message.c_str());
     };
-
-    const int count = frames.end - frames.start + 1;
-    int failures = 0;
-    const auto total = Clock::now();
-    for (int frame = frames.start; frame <= frames.end; ++frame) {
-        const auto start = Clock::now();
-        std::vector<std::string> wrote, failed;
-        for (const std::string& id : targets) {
-            try {
-                evaluator.evaluateNode(g, id, frame, opts);
-                for (const std::string& f : outputFiles(g, *g.findNode(id), frame)) wrote.push_back(f);
-            } catch (const NodeError& e) {
-                ++failures;
-                failed.push_back(id);
-                const std::string line = path + ": " + e.what();
-                if (reported.insert("e" + line).second) std::fprintf(stderr, "envylight: error: %s\n", line.c_str());
-            }
-        }
-        std::string files;
-        for (const std::string& f : wrote) files += (files.empty() ? "" : ", ") + f;
-        std::string failedText;
-        for (const std::string& f : failed) failedText += (failedText.empty() ? "" : ", ") + f;
-        std::printf("frame %d (%d/%d) in %.2f s: %s%s%s\n", frame, frame - frames.start + 1, count, secondsSince(start),
-                    wrote.empty() ? "wrote nothing" : ("wrote " + files).c_str(), failed.empty() ? "" : "; failed: ",
-                    failedText.c_str());
+    callbacks.error = [&](const std::string&, const std::string& message) {
+        std::fprintf(stderr, "envylight: error: %s: %s\n", path.c_str(), message.c_str());
+    };
+    callbacks.frameDone = [&](const FrameResult& r) {
+        std::printf("%s\n", describeFrame(r).c_str());
         std::fflush(stdout);
-    }
+    };
+    const RenderSummary summary = renderFrames(evaluator, g, RenderSettings{frames, targets}, callbacks);
+    const int count = summary.frames;
     const EvalStats st = evaluator.stats();
     std::printf("rendered %d frame%s of %zu node%s in %.2f s (%llu node evaluations, %llu cache hits)\n", count,
-                count == 1 ? "" : "s", targets.size(), targets.size() == 1 ? "" : "s", secondsSince(total),
+                count == 1 ? "" : "s", targets.size(), targets.size() == 1 ? "" : "s", summary.seconds,
                 (unsigned long long)st.evaluations, (unsigned long long)st.hits);
-    return failures ? 2 : 0;
+    return summary.failures ? 2 : 0;
 }
 
 /// `info GRAPH`: nodes, keyframed parameters, connections, frames and problems.
