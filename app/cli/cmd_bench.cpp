@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -50,7 +51,7 @@ std::string sourcePath(const std::string& relative) {
 PrecomputeStats timePrecompute(const Scene& scene) {
     const RayTracer tracer(scene);
     std::vector<PixelSample> pixels(size_t(scene.camera.width) * size_t(scene.camera.height));
-    return precomputeTransport(scene, tracer, pixels, [](uint32_t, uint32_t, std::span<const Rgb>) {});
+    return precomputeTransport(scene, tracer, pixels, [](std::span<const uint32_t>, std::span<const Rgb>) {});
 }
 
 void say(bool json, const char* fmt, const std::string& what) {
@@ -136,6 +137,40 @@ nlohmann::json benchGraphUpdate(const std::string& cacheDir, int runs, nlohmann:
     return out;
 }
 
+/// The gui section: `envylight-gui --bench graphs/demo.envy` (app/gui/gui_bench.h) as a
+/// subprocess, so this binary links no Qt. It runs on Qt's offscreen platform unless a
+/// display is set (e.g. under xvfb-run). Returns its JSON, or a null gui_update_ms and why.
+nlohmann::json benchGui(const std::string& cacheDir, int runs) {
+    nlohmann::json out;
+    out["gui_update_ms"] = nullptr;
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::filesystem::path gui = exe.parent_path() / "envylight-gui";
+    if (ec || !std::filesystem::exists(gui)) {
+        out["gui_update_note"] = "envylight-gui not found beside envylight (build it: the gui section needs Qt)";
+        return out;
+    }
+    auto quoted = [](const std::string& s) {
+        std::string q = "'";
+        for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        return q + "'";
+    };
+    std::string cmd = quoted(gui.string()) + " --bench " + quoted(sourcePath("graphs/demo.envy")) + " --runs " +
+                      std::to_string(runs) + " --cache " + quoted(cacheDir);
+    if (!std::getenv("DISPLAY")) cmd = "QT_QPA_PLATFORM=offscreen " + cmd;
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (!pipe) throw Error("bench", "cannot run " + gui.string());
+    std::string text;
+    char buf[4096];
+    while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) text.append(buf, n);
+    const int status = ::pclose(pipe);
+    if (status != 0) throw Error("bench", "gui section: " + gui.string() + " --bench failed (status " + std::to_string(status) + ")");
+    // The JSON is its last line (Qt may print notes before it).
+    const size_t start = text.rfind("{\"gui_update");
+    if (start == std::string::npos) throw Error("bench", "gui section: no result from " + gui.string() + " --bench");
+    return nlohmann::json::parse(text.substr(start));
+}
+
 /// The precompute at the demo's settings (\p built: the cache was just made, in
 /// \p buildSeconds) and at the paper's (full runs only).
 void benchPrecompute(const Scene& scene, bool built, double buildSeconds, bool quick, bool json, nlohmann::json& out) {
@@ -189,13 +224,13 @@ void benchSelectionAndEdits(bool quick, nlohmann::json& out) {
 
 /// The sections named by --only ("" = all of them); throws envy::Error for an unknown one.
 std::set<std::string> benchSections(const std::string& only) {
-    const std::set<std::string> all = {"precompute", "relight", "error", "edits", "graph"};
+    const std::set<std::string> all = {"precompute", "relight", "error", "edits", "graph", "gui"};
     if (only.empty()) return all;
     std::set<std::string> out;
     std::stringstream list(only);
     for (std::string s; std::getline(list, s, ',');) {
         if (!all.count(s))
-            throw Error("bench", "--only: unknown section '" + s + "' (sections: precompute, relight, error, edits, graph)");
+            throw Error("bench", "--only: unknown section '" + s + "' (sections: precompute, relight, error, edits, graph, gui)");
         out.insert(s);
     }
     return out;
@@ -224,6 +259,9 @@ void printSummary(const nlohmann::json& out, const std::vector<int>& errorTerms)
         std::printf("\nselection             %s ms\nedits                 %s ms", out["select_ms"].dump().c_str(),
                     out["edit_ms"].dump().c_str());
     if (out.contains("graph_update_ms")) std::printf("\ngraph updates         %s ms", out["graph_update_ms"].dump().c_str());
+    if (out.contains("gui_update_ms") && !out["gui_update_ms"].is_null())
+        std::printf("\nGUI updates (%s)     %s ms", out["gui_update_detail"]["platform"].get<std::string>().c_str(),
+                    out["gui_update_ms"].dump().c_str());
     if (out.contains("graph_update_detail"))
         std::printf("\n  page faults         %s\n  reserve refill wait %s ms (heap reserve %s MB)",
                     out["graph_update_detail"]["page_faults"].dump().c_str(),
@@ -240,9 +278,10 @@ int runBench(const std::vector<std::string>& argv) {
         std::puts("usage: envylight bench [--quick] [--json] [--cache DIR] [--only SECTION[,SECTION…]]\n"
                   "Measures precompute, relight (wavelet PRT and dense exact), the memory-bandwidth\n"
                   "bound, PRT error against the exact render, selection and edit times, and graph\n"
-                  "updates. --quick runs tiny versions of everything (seconds; a smoke test); --json\n"
+                  "updates, in the node graph and through the GUI's widgets (envylight-gui --bench).\n"
+                  "--quick runs tiny versions of everything (seconds; a smoke test); --json\n"
                   "prints one JSON object; --only runs some of the sections precompute, relight,\n"
-                  "error, edits, graph. --no-heap-reserve runs without the touched heap reserve\n"
+                  "error, edits, graph, gui. --no-heap-reserve runs without the touched heap reserve\n"
                   "that `render GRAPH` keeps (to see what first-touch page faults cost here).");
         return 0;
     }
@@ -309,6 +348,18 @@ int runBench(const std::vector<std::string>& argv) {
             nlohmann::json detail;
             out["graph_update_ms"] = benchGraphUpdate(cacheDir, 7, detail);
             out["graph_update_detail"] = detail;
+        }
+    }
+
+    if (want("gui")) {
+        // Parameter change → the viewer's repaint, through the real window (needs the demo's
+        // full transport, like the graph section).
+        if (quick) {
+            out["gui_update_ms"] = nullptr;
+        } else {
+            say(json, "GUI updates on %s…\n", "graphs/demo.envy");
+            const nlohmann::json gui = benchGui(cacheDir, 7);
+            for (auto it = gui.begin(); it != gui.end(); ++it) out[it.key()] = it.value();
         }
     }
 

@@ -3,6 +3,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
 
 #include <algorithm>
 #include <chrono>
@@ -74,6 +77,26 @@ Vec2 subpixelPosition(int x, int y, int s, int spp) {
     return Vec2(float(x) + (float(sx) + jx) / float(k), float(y) + (float(sy) + jy) / float(k));
 }
 
+int coarseLevelStep(int x, int y) {
+    for (int step = kCoarsestStep; step > 1; step /= 2)
+        if (x % step == 0 && y % step == 0) return step;
+    return 1;
+}
+
+std::vector<uint32_t> pixelVisitOrder(int width, int height, PixelOrder order) {
+    std::vector<uint32_t> out;
+    out.reserve(size_t(width) * size_t(height));
+    if (order == PixelOrder::Raster) {
+        for (uint32_t p = 0; p < uint32_t(width) * uint32_t(height); ++p) out.push_back(p);
+        return out;
+    }
+    for (int step = kCoarsestStep; step >= 1; step /= 2)
+        for (int y = 0; y < height; y += (step == 1 ? 1 : step))
+            for (int x = 0; x < width; x += (step == 1 ? 1 : step))
+                if (coarseLevelStep(x, y) == step) out.push_back(uint32_t(y) * uint32_t(width) + uint32_t(x));
+    return out;
+}
+
 void validateTransportSettings(const Scene& scene) {
     const std::string where = sceneWhere(scene);
     const TransportSettings& t = scene.transport;
@@ -119,15 +142,16 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
     const float eps = rayOffset(scene.bounds());
     const uint32_t block = std::max(1u, options.blockPixels);
     const uint32_t blocks = (pixelCount + block - 1) / block;
+    const std::vector<uint32_t> order = pixelVisitOrder(cam.width, cam.height, options.order);
     ProgressTracker tracker(progress, pixelCount);
     tbb::enumerable_thread_specific<Worker> workers([n] { return Worker(n); });
 
     // Sub-samples of the block's pixels: primary ray, then the integrator's terms.
-    auto shadeBlock = [&](Worker& w, uint32_t first, uint32_t count) {
+    auto shadeBlock = [&](Worker& w, std::span<const uint32_t> blockPixels) {
         w.terms.clear();
         w.segments.clear();
-        for (uint32_t q = 0; q < count; ++q) {
-            const uint32_t p = first + q;
+        for (uint32_t q = 0; q < blockPixels.size(); ++q) {
+            const uint32_t p = blockPixels[q];
             const uint32_t x = p % width, y = p / width;
             Rgb* row = w.rows.data() + size_t(q) * texels;
             uint32_t hits = 0;
@@ -220,15 +244,20 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
         flush();
     };
 
-    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, blocks, 1), [&](const tbb::blocked_range<uint32_t>& r) {
+    // Blocks are handed out in visiting order from one counter (a parallel_for would split
+    // the range and start a thread on its second half, the finest pixels).
+    std::atomic<uint32_t> nextBlock{0};
+    const int threads = std::max(1, tbb::this_task_arena::max_concurrency());
+    tbb::parallel_for(0, threads, [&](int) {
         Worker& w = workers.local();
-        for (uint32_t b = r.begin(); b < r.end(); ++b) {
+        for (uint32_t b = nextBlock.fetch_add(1); b < blocks; b = nextBlock.fetch_add(1)) {
             const uint32_t first = b * block;
             const uint32_t count = std::min(block, pixelCount - first);
+            const std::span<const uint32_t> blockPixels(order.data() + first, count);
             w.rows.assign(size_t(count) * texels, Rgb(0));
-            shadeBlock(w, first, count);
+            shadeBlock(w, blockPixels);
             traceBlock(w);
-            sink(first, count, std::span<const Rgb>(w.rows.data(), size_t(count) * texels));
+            sink(blockPixels, std::span<const Rgb>(w.rows.data(), size_t(count) * texels));
         }
     });
     tracker.throwIfCancelled();
@@ -244,7 +273,7 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
 }
 
 std::unique_ptr<InMemoryTransport> precomputeInMemory(const Scene& scene, ProgressFn progress,
-                                                      PrecomputeStats* stats) {
+                                                      PrecomputeStats* stats, const PrecomputeOptions& options) {
     validateTransportSettings(scene);
     const RayTracer tracer(scene);
     auto t = std::make_unique<InMemoryTransport>(scene.camera.width, scene.camera.height,
@@ -254,13 +283,13 @@ std::unique_ptr<InMemoryTransport> precomputeInMemory(const Scene& scene, Progre
     const size_t texels = t->texelCount();
     const PrecomputeStats s = precomputeTransport(
         scene, tracer, pixels,
-        [out, texels](uint32_t first, uint32_t count, std::span<const Rgb> rows) {
-            for (uint32_t q = 0; q < count; ++q) {
-                auto src = rows.subspan(size_t(q) * texels, texels);
-                std::copy(src.begin(), src.end(), out->row(first + q).begin());
+        [out, texels](std::span<const uint32_t> done, std::span<const Rgb> rows) {
+            for (size_t q = 0; q < done.size(); ++q) {
+                auto src = rows.subspan(q * texels, texels);
+                std::copy(src.begin(), src.end(), out->row(done[q]).begin());
             }
         },
-        std::move(progress));
+        std::move(progress), options);
     for (uint32_t p = 0; p < pixels.size(); ++p) t->pixelMut(p) = pixels[p];
     if (stats) *stats = s;
     return t;

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "core/scene/raytracer.h"
 #include "core/scene/scene.h"
@@ -19,16 +20,35 @@
 
 namespace envy {
 
-/// Receives finished rows of consecutive pixels [firstPixel, firstPixel + count), row-major
-/// (count·texelCount values). Called from worker threads, concurrently, for disjoint ranges
-/// in no particular order.
-using RowBlockSink = std::function<void(uint32_t firstPixel, uint32_t count, std::span<const Rgb> rows)>;
+/// Receives the finished rows of \p pixels (pixel indices y·width + x, in visiting order),
+/// row-major (pixels.size()·texelCount values). Called from worker threads, concurrently,
+/// for disjoint sets of pixels.
+using RowBlockSink = std::function<void(std::span<const uint32_t> pixels, std::span<const Rgb> rows)>;
+
+/// The order the precompute visits pixels in (docs/transport-cache.md, "Visiting order").
+enum class PixelOrder {
+    /// Row by row.
+    Raster,
+    /// Coarse to fine: every 8th pixel of every 8th row first, then the pixels of the
+    /// 4-grid not yet done, then the 2-grid's, then the rest, each level in raster order.
+    /// A viewer of what is done so far sees the whole image early (1/64 of the work), at
+    /// 1/8 resolution, sharpening as the levels complete.
+    CoarseToFine,
+};
 
 struct PrecomputeOptions {
-    /// Pixels per sink call, consecutive in pixel order (a strip of a scanline when it
-    /// divides the width); also the unit of parallel work.
+    /// Pixels per sink call, consecutive in visiting order; also the unit of parallel work.
     uint32_t blockPixels = 16;
+    PixelOrder order = PixelOrder::CoarseToFine;
 };
+
+/// The coarsest grid step of PixelOrder::CoarseToFine.
+constexpr int kCoarsestStep = 8;
+
+/// Every pixel of a \p width × \p height image once, in \p order.
+std::vector<uint32_t> pixelVisitOrder(int width, int height, PixelOrder order);
+/// The grid step of the coarse-to-fine level pixel (x, y) belongs to: 8, 4, 2 or 1.
+int coarseLevelStep(int x, int y);
 
 struct PrecomputeStats {
     double seconds = 0;          ///< wall-clock time of the whole precompute
@@ -63,8 +83,12 @@ float rayOffset(const Bounds& bounds);
 /// Computes the transport of every pixel of \p scene (traced with \p tracer, built over the
 /// same scene), writing the centre sample of pixel p to \p pixels[p] and handing rows to
 /// \p sink. Memory use is a few blocks of rows per thread, whatever the image size.
-/// Parallel over blocks (TBB). \p progress may cancel: envy::Cancelled is thrown and
-/// blocks already handed to the sink stay handed.
+/// Parallel over blocks (TBB), handed out in visiting order (options.order), so that what
+/// is done at any time is close to a prefix of that order. A pixel's row and sample depend
+/// on the pixel alone (its sub-pixel positions are hashed from (x, y, s)), never on the
+/// order, the block size or the thread that computed it: every order gives the same bytes.
+/// \p progress may cancel: envy::Cancelled is thrown and blocks already handed to the sink
+/// stay handed.
 PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
                                     std::span<PixelSample> pixels, const RowBlockSink& sink,
                                     ProgressFn progress = {}, const PrecomputeOptions& options = {});
@@ -72,6 +96,7 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
 /// The whole matrix in memory (float): for tests and small scenes. Its key() is
 /// transportKey(scene).
 std::unique_ptr<InMemoryTransport> precomputeInMemory(const Scene& scene, ProgressFn progress = {},
-                                                      PrecomputeStats* stats = nullptr);
+                                                      PrecomputeStats* stats = nullptr,
+                                                      const PrecomputeOptions& options = {});
 
 }  // namespace envy

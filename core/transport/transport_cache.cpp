@@ -278,7 +278,8 @@ std::shared_ptr<TransportCache> TransportCache::open(const std::string& path, ui
 }
 
 std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const std::string& path,
-                                                      ProgressFn progress, PrecomputeStats* statsOut) {
+                                                      ProgressFn progress, PrecomputeStats* statsOut,
+                                                      const PrecomputeOptions& options) {
     validateTransportSettings(scene);
     Header h;
     h.formatVersion = kFormatVersion;
@@ -311,18 +312,23 @@ std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const 
         const float scale = h.valueScale;
         // Rows are encoded, checksummed and written by the worker that computed them, so
         // memory stays at a block per thread however large the matrix is.
-        auto sink = [&](uint32_t first, uint32_t n, std::span<const Rgb> rows) {
+        // Pixels come in visiting order (precompute.h): runs of consecutive pixels go in one write.
+        auto sink = [&](std::span<const uint32_t> done, std::span<const Rgb> rows) {
             thread_local std::vector<uint16_t> buf;
-            buf.resize(size_t(n) * texels * 3);
+            const size_t n = done.size();
+            buf.resize(n * texels * 3);
             halfcodec::encode(&rows[0].r, scale, buf.data(), buf.size());
             if (halfcodec::anyNonFinite(buf.data(), buf.size()))
-                throw Error(path, "non-finite transport computed near pixel " + std::to_string(first));
-            for (uint32_t q = 0; q < n; ++q)
-                table[first + q] = rowChecksum(&buf[size_t(q) * texels * 3], h.rowBytes, first + q);
-            pwriteAll(fd.get(), buf.data(), size_t(n) * h.rowBytes,
-                      h.rowsOffset + uint64_t(first) * h.rowBytes, path);
+                throw Error(path, "non-finite transport computed near pixel " + std::to_string(done[0]));
+            for (size_t q = 0; q < n; ++q) table[done[q]] = rowChecksum(&buf[q * texels * 3], h.rowBytes, done[q]);
+            for (size_t q = 0; q < n;) {
+                size_t run = 1;
+                while (q + run < n && done[q + run] == done[q] + run) ++run;
+                pwriteAll(fd.get(), &buf[q * texels * 3], run * h.rowBytes, h.rowsOffset + uint64_t(done[q]) * h.rowBytes, path);
+                q += run;
+            }
         };
-        const PrecomputeStats stats = precomputeTransport(scene, tracer, pixels, sink, std::move(progress));
+        const PrecomputeStats stats = precomputeTransport(scene, tracer, pixels, sink, std::move(progress), options);
         if (statsOut) *statsOut = stats;
 
         std::vector<uint8_t> records(count * cachefmt::kPixelRecordBytes);

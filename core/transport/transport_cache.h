@@ -68,8 +68,10 @@ public:
                                                 bool verifyRows = true);
 
     /// Computes \p scene's transport into \p path (atomically; the parent must exist).
+    /// \p options choose the visiting order; the file is the same whatever they are.
     static std::shared_ptr<TransportCache> build(const Scene& scene, const std::string& path,
-                                                 ProgressFn progress = {}, PrecomputeStats* stats = nullptr);
+                                                 ProgressFn progress = {}, PrecomputeStats* stats = nullptr,
+                                                 const PrecomputeOptions& options = {});
 
     /// The key of \p scene's cache: transportKey(scene) with the format version.
     static uint64_t keyFor(const Scene& scene);
