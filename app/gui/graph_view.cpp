@@ -83,6 +83,13 @@ void NodeItem::setViewed(bool viewed) {
     update();
 }
 
+void NodeItem::setWarnings(const QStringList& warnings) {
+    if (warnings_ == warnings) return;
+    warnings_ = warnings;
+    setToolTip(warnings_.isEmpty() ? QString() : "Warnings:\n" + warnings_.join("\n"));
+    update();
+}
+
 void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
     const QRectF body(0, 0, kWidth, boundingRect().height());
     p->setRenderHint(QPainter::Antialiasing);
@@ -114,6 +121,18 @@ void NodeItem::paint(QPainter* p, const QStyleOptionGraphicsItem*, QWidget*) {
     };
     drawPorts(type_->inputs, 0, Qt::AlignLeft);
     drawPorts(type_->outputs, kWidth, Qt::AlignRight);
+    if (!warnings_.isEmpty()) {
+        // The warning badge, top right of the header (docs/gui.md, "Progress and messages").
+        const QRectF badge(kWidth - 40, 3, 36, 15);
+        p->setPen(Qt::NoPen);
+        p->setBrush(QColor(230, 170, 40));
+        p->drawRoundedRect(badge, 7, 7);
+        p->setPen(Qt::black);
+        QFont bf = p->font();
+        bf.setBold(true);
+        p->setFont(bf);
+        p->drawText(badge, Qt::AlignCenter, QString("\u26A0 %1").arg(warnings_.size()));
+    }
 }
 
 QVariant NodeItem::itemChange(GraphicsItemChange change, const QVariant& value) {
@@ -229,6 +248,13 @@ void GraphScene::setFailedNode(const std::string& id) {
     if (NodeItem* old = nodeItem(failed_)) old->setFailed(false);
     failed_ = id;
     if (NodeItem* item = nodeItem(id)) item->setFailed(true);
+}
+
+void GraphScene::setWarnings(const std::map<std::string, QStringList>& byNode) {
+    for (auto& [id, item] : nodes_) {
+        auto it = byNode.find(id);
+        item->setWarnings(it == byNode.end() ? QStringList() : it->second);
+    }
 }
 
 bool GraphScene::connectPorts(const Endpoint& from, const Endpoint& to) {

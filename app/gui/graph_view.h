@@ -7,6 +7,7 @@
 #include <QGraphicsPathItem>
 #include <QGraphicsScene>
 #include <QGraphicsView>
+#include <QStringList>
 
 #include <map>
 #include <string>
@@ -35,6 +36,10 @@ public:
 
     void setFailed(bool failed);
     bool failed() const { return failed_; }
+    /// The node's warnings of the shown evaluation: a badge "⚠ N" in its header, the
+    /// messages as its tool tip; empty clears.
+    void setWarnings(const QStringList& warnings);
+    const QStringList& warnings() const { return warnings_; }
     void setViewed(bool viewed);
 
     QRectF boundingRect() const override;
@@ -47,6 +52,7 @@ private:
     std::string id_;
     const nodes::NodeType* type_;
     bool failed_ = false, viewed_ = false;
+    QStringList warnings_;
 };
 
 /// One connection, a cubic curve from an output dot to an input dot.
@@ -74,6 +80,8 @@ public:
 
     /// Marks the node that failed (red), clearing the previous mark; "" clears.
     void setFailedNode(const std::string& id);
+    /// Sets every node's warnings (NodeItem::setWarnings); nodes not in \p byNode have none.
+    void setWarnings(const std::map<std::string, QStringList>& byNode);
     /// Redraws the curves at node \p id (while it is dragged).
     void nodeItemMoved(const std::string& id);
     /// Connects \p from to \p to through the Graph; a refusal goes to message().

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "app/gui/gui_bench.h"
 #include "app/gui/main_window.h"
 #include "app/gui/screenshot.h"
 #include "core/util/error.h"
@@ -49,7 +50,16 @@ int main(int argc, char** argv) {
     }
 
     envy::HeapReserve::start();  // fresh previews come from touched memory (core/util/heap_reserve.h)
+    // --bench (envylight bench's gui section) runs without a display on the offscreen platform.
+    const bool bench = envy::gui::wantsBench(argc, argv);
+    if (bench && qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+        qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
+    if (bench) {
+        const int rc = envy::gui::runGuiBench(QApplication::arguments());
+        envy::HeapReserve::stop();
+        return rc;
+    }
     QApplication::setApplicationName("envyLight");
     int rc = 0;
     {

@@ -21,6 +21,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/gui/document.h"
+#include "app/gui/eval_feedback.h"
+#include "app/gui/messages_panel.h"
+#include "app/gui/progress_bar.h"
+#include "app/gui/render_dialog.h"
 #include "app/gui/graph_view.h"
 #include "app/gui/param_panel.h"
 #include "app/gui/unsaved_prompt.h"
@@ -58,6 +62,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(evalLabel_);
     buildMenus();
     buildToolBars();
+    feedback_ = new EvalFeedback(*preview_, *viewer_, *scene_, this);
+    statusBar()->addPermanentWidget(feedback_->progressBar());
+    addDockWidget(Qt::BottomDockWidgetArea, feedback_->messages());
+    connect(feedback_->messages(), &MessagesPanel::nodeActivated, this, [this](const QString& id) { doc_->select(id.toStdString()); });
+    connect(feedback_, &EvalFeedback::resumeRequested, this, [this] { updatePreview(); });
 
     updateTimer_.setSingleShot(true);
     updateTimer_.setInterval(0);
@@ -97,6 +106,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+    delete renderDialog_;  // cancels and joins a running render before the evaluator goes
+    renderDialog_ = nullptr;
     preview_->cancel();
     // Views go before the document they observe.
     delete graphView_;
@@ -112,6 +123,7 @@ void MainWindow::buildMenus() {
     file->addAction("&Save", this, [this] { onSave(); }, QKeySequence::Save);
     // Spelled out: QKeySequence::SaveAs and ::Redo are empty or differ on plain X11.
     file->addAction("Save &As…", this, [this] { onSaveAs(); }, QKeySequence("Ctrl+Shift+S"));
+    file->addAction("&Render…", this, [this] { renderDialog().show(); }, QKeySequence(Qt::CTRL | Qt::Key_R));
     file->addSeparator();
     file->addAction("&Quit", this, [this] { close(); }, QKeySequence::Quit);
 
@@ -144,6 +156,11 @@ void MainWindow::buildMenus() {
 
     buildWindowMenu();      // window_layout.cpp
     installAppShortcuts();  // app_shortcuts.cpp
+}
+
+RenderDialog& MainWindow::renderDialog() {
+    if (!renderDialog_) renderDialog_ = new RenderDialog(*doc_, preview_->evaluator(), this);
+    return *renderDialog_;
 }
 
 void MainWindow::undo() {
@@ -267,6 +284,7 @@ void MainWindow::updatePreview() {
     const auto [node, output] = doc_->shownOutput();
     if (node.empty()) {
         preview_->cancel();
+        feedback_->idle();
         viewer_->setImage({});
         viewer_->setError("Nothing to view: select a node with an Image output (Render), or press V on one.");
         scene_->setFailedNode("");
@@ -274,6 +292,7 @@ void MainWindow::updatePreview() {
         return;
     }
     preview_->request(doc_->graph(), node, output, doc_->frame());
+    feedback_->requested(doc_->graph().revision(), node, doc_->frame());
 }
 
 void MainWindow::updateStrokeOverlay() {
@@ -286,6 +305,7 @@ void MainWindow::updateStrokeOverlay() {
 }
 
 void MainWindow::onPreview(const PreviewUpdate& u) {
+    feedback_->shown(u);
     lastEvalMs_ = u.milliseconds;
     shownRevision_ = u.revision;
     evalLabel_->setText(QString("%1: %2 ms").arg(u.node).arg(u.milliseconds, 0, 'f', 1));

@@ -22,9 +22,11 @@ class QSplitter;
 namespace envy::gui {
 
 class Document;
+class EvalFeedback;
 class GraphScene;
 class GraphView;
 class ParamPanel;
+class RenderDialog;
 class Viewer;
 
 class MainWindow : public QMainWindow {
@@ -44,6 +46,10 @@ public:
     ParamPanel& paramPanel() { return *params_; }
     Viewer& viewer() { return *viewer_; }
     Preview& preview() { return *preview_; }
+    /// Progress bar, stale badge and Messages panel of the viewer's evaluation.
+    EvalFeedback& feedback() { return *feedback_; }
+    /// File → Render… (made on first use).
+    RenderDialog& renderDialog();
     QDoubleSpinBox& brushRadius() { return *radius_; }
     /// The viewer's colour controls: exposure in stops, OCIO display and view.
     QDoubleSpinBox& viewerExposure() { return *exposure_; }
@@ -140,6 +146,8 @@ private:
     QComboBox* display_;
     QComboBox* view_;
     QLabel* evalLabel_;
+    EvalFeedback* feedback_;
+    RenderDialog* renderDialog_ = nullptr;
     QTimer updateTimer_;
     QString lastError_;
     double lastEvalMs_ = -1;

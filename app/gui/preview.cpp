@@ -25,7 +25,9 @@ Preview::Preview(QObject* parent) : QObject(parent) {
         // Evaluation still runs (and errors still show); only images cannot be displayed.
         displayError_ = QString::fromStdString(std::string("display transform: ") + e.what());
     }
-    session_ = std::make_unique<PreviewSession>(evaluator_, [this](const PreviewResult& r) { onResult(r); });
+    session_ = std::make_unique<PreviewSession>(
+        evaluator_, [this](const PreviewResult& r) { onResult(r); },
+        [this](uint64_t revision, const ProgressReport& r) { onProgress(revision, r); });
 }
 
 Preview::~Preview() { session_.reset(); }
@@ -42,6 +44,7 @@ void Preview::onResult(const PreviewResult& r) {
     u.frame = r.frame;
     u.node = QString::fromStdString(r.node);
     u.milliseconds = r.milliseconds;
+    for (const auto& [node, message] : r.warnings) u.warnings.append({QString::fromStdString(node), QString::fromStdString(message)});
     if (!r.error.empty()) {
         u.error = QString::fromStdString(r.error);
         u.errorNode = QString::fromStdString(r.errorNode);
@@ -60,6 +63,11 @@ void Preview::onResult(const PreviewResult& r) {
     // The queued call is dropped if this object is gone by then (~Preview joins the worker
     // first, so no call is posted after it).
     QMetaObject::invokeMethod(this, [this, u] { deliver(u); }, Qt::QueuedConnection);
+}
+
+void Preview::onProgress(uint64_t revision, const ProgressReport& r) {
+    // Reports come at most every ~1% of a step: posting each is cheap.
+    QMetaObject::invokeMethod(this, [this, revision, r] { emit progressed(revision, r); }, Qt::QueuedConnection);
 }
 
 std::shared_ptr<const DisplayTransform> Preview::currentDisplay() const {

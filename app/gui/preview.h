@@ -4,7 +4,9 @@
 /// thread by a queued call, so the GUI thread neither evaluates nor colour-converts.
 #include <QImage>
 #include <QObject>
+#include <QPair>
 #include <QString>
+#include <QVector>
 
 #include <memory>
 #include <mutex>
@@ -26,6 +28,8 @@ struct PreviewUpdate {
     QImage image;       ///< display-encoded; null on failure
     QString error;      ///< "" on success
     QString errorNode;  ///< the node that failed ("" when unknown or on success)
+    /// (node id, message) of the warnings of the nodes the image depends on.
+    QVector<QPair<QString, QString>> warnings;
     double milliseconds = 0;
 };
 
@@ -58,9 +62,13 @@ public:
 signals:
     /// A result not older than the one shown before it.
     void updated(const envy::gui::PreviewUpdate& update);
+    /// A progress report of the running evaluation (of the request of Graph revision
+    /// \p revision), on the GUI thread.
+    void progressed(uint64_t revision, const envy::nodes::ProgressReport& report);
 
 private:
     void onResult(const nodes::PreviewResult& r);  // worker thread
+    void onProgress(uint64_t revision, const nodes::ProgressReport& r);  // worker thread
     void deliver(const PreviewUpdate& u);          // GUI thread
 
     std::shared_ptr<const DisplayTransform> currentDisplay() const;

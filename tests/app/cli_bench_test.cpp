@@ -51,13 +51,13 @@ TEST(CliBench, OnlyRunsTheSectionsNamed) {
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j.contains("select_ms")) << r.out;
     EXPECT_TRUE(j.contains("edit_ms")) << r.out;
-    for (const char* key : {"relight_ms", "precompute_s", "prt_rel_error", "graph_update_ms"})
+    for (const char* key : {"relight_ms", "precompute_s", "prt_rel_error", "graph_update_ms", "gui_update_ms"})
         EXPECT_FALSE(j.contains(key)) << key << " in\n" << r.out;
     size_t transports = 0;  // no precompute was asked for
     for (const auto& e : std::filesystem::directory_iterator(box.file("cache"))) transports += e.path().extension() == ".envt";
     EXPECT_EQ(transports, 0u);
     expectUserError(box.run({"bench", "--only", "edits,relite"}),
-                    {"--only: unknown section 'relite' (sections: precompute, relight, error, edits, graph)"});
+                    {"--only: unknown section 'relite' (sections: precompute, relight, error, edits, graph, gui)"});
 }
 
 }  // namespace
