@@ -112,6 +112,9 @@ public:
     void progress(const std::string& id, double f) const {
         if (opts_.progress) opts_.progress(id, f);
     }
+    void partialImage(const std::string& id, std::shared_ptr<const ImageRgb> image) const {
+        if (opts_.partialImage) opts_.partialImage(id, std::move(image));
+    }
     void stepStarted(const std::string& id, const std::string& step) const {
         if (opts_.step) opts_.step(id, step);
     }
@@ -176,6 +179,7 @@ public:
         s_.progress(n_.id, f);
     }
     void warn(const std::string& message) override { s_.warn(n_.id, message); }
+    void reportPartialImage(std::shared_ptr<const ImageRgb> image) override { s_.partialImage(n_.id, std::move(image)); }
     SharedResources& resources() override { return s_.evaluator().resources(); }
 
 private:

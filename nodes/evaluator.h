@@ -73,6 +73,10 @@ struct EvalOptions {
     /// evaluation of an output reports the same warnings, cached or not (a node's warning
     /// badge does not vanish on the second look).
     std::function<void(const std::string& node, const std::string& message)> warning;
+    /// While a scene's transport is precomputed, the exact relit image of the pixels done so
+    /// far, upsampled (core/transport/progressive_render.h), a few times a second; called on
+    /// a worker thread, never concurrently.
+    std::function<void(const std::string& node, std::shared_ptr<const ImageRgb> image)> partialImage;
 };
 
 /// Counters since construction (or clearCache()).

@@ -123,6 +123,8 @@ public:
     virtual void reportProgress(double fraction, const std::string& step) = 0;
     /// Something the user should know that is not an error (a clamped edit).
     virtual void warn(const std::string& message) = 0;
+    /// A preview of the node's image while a long step runs (EvalOptions::partialImage).
+    virtual void reportPartialImage(std::shared_ptr<const ImageRgb>) {}
     virtual SharedResources& resources() = 0;
 };
 
@@ -180,6 +182,8 @@ public:
     void checkCancelled() const;
     /// Reports \p message to EvalOptions::warning (as "node 'id': message" in the CLI).
     void warn(const std::string& message) { host_.warn(message); }
+    /// Hands EvalOptions::partialImage an image of the work so far (the precompute's).
+    void partialImage(std::shared_ptr<const ImageRgb> image) { host_.reportPartialImage(std::move(image)); }
     /// The evaluator's store of shared resources (weak: see resources.h).
     SharedResources& resources() { return host_.resources(); }
 

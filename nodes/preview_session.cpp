@@ -6,8 +6,9 @@
 
 namespace envy::nodes {
 
-PreviewSession::PreviewSession(Evaluator& evaluator, Callback onResult, Progress onProgress)
-    : evaluator_(evaluator), onResult_(std::move(onResult)), onProgress_(std::move(onProgress)) {
+PreviewSession::PreviewSession(Evaluator& evaluator, Callback onResult, Progress onProgress, Partial onPartial)
+    : evaluator_(evaluator), onResult_(std::move(onResult)), onProgress_(std::move(onProgress)),
+      onPartial_(std::move(onPartial)) {
     worker_ = std::thread([this] { run(); });
 }
 
@@ -124,6 +125,10 @@ PreviewResult PreviewSession::evaluate(const PreviewRequest& r, CancelToken& tok
             onProgress_(r.revision, report);
         };
     }
+    if (onPartial_)
+        opts.partialImage = [&](const std::string& node, std::shared_ptr<const ImageRgb> image) {
+            onPartial_(r.revision, node, std::move(image));
+        };
     opts.warning = [&out](const std::string& node, const std::string& message) {
         const std::pair<std::string, std::string> w(node, message);
         if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) out.warnings.push_back(w);

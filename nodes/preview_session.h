@@ -58,7 +58,11 @@ public:
 
     /// \p evaluator outlives the session; \p onResult and \p onProgress run on the worker
     /// thread (progress also on workers of a node's parallel loops, never concurrently).
-    PreviewSession(Evaluator& evaluator, Callback onResult, Progress onProgress = {});
+    /// A partial image of the running evaluation (EvalOptions::partialImage: the scene lit
+    /// exactly as far as its transport precompute has got), tagged like Progress.
+    using Partial = std::function<void(uint64_t revision, const std::string& node, std::shared_ptr<const ImageRgb> image)>;
+
+    PreviewSession(Evaluator& evaluator, Callback onResult, Progress onProgress = {}, Partial onPartial = {});
     /// Cancels what runs and joins the worker.
     ~PreviewSession();
     PreviewSession(const PreviewSession&) = delete;
@@ -86,6 +90,7 @@ private:
     Evaluator& evaluator_;
     Callback onResult_;
     Progress onProgress_;
+    Partial onPartial_;
     mutable std::mutex mutex_;
     mutable std::condition_variable changed_;
     std::mutex deliverMutex_;  // callbacks never overlap

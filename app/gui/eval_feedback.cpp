@@ -23,6 +23,7 @@ EvalFeedback::EvalFeedback(Preview& preview, Viewer& viewer, GraphScene& scene, 
     connect(&busyTimer_, &QTimer::timeout, this, [this] { becomeBusy(); });
     connect(&preview_, &Preview::progressed, this,
             [this](uint64_t revision, const nodes::ProgressReport& r) { onProgress(revision, r); });
+    connect(&preview_, &Preview::partial, this, [this](uint64_t revision, const QImage& image) { onPartial(revision, image); });
     connect(bar_, &ProgressBar::cancelRequested, this, [this] { cancel(); });
     connect(bar_, &ProgressBar::resumeRequested, this, [this] { emit resumeRequested(); });
 }
@@ -38,7 +39,7 @@ void EvalFeedback::requested(uint64_t revision, const std::string& node, int fra
 }
 
 void EvalFeedback::idle() {
-    waiting_ = busy_ = false;
+    waiting_ = busy_ = partialShown_ = false;
     busyTimer_.stop();
     monitor_.reset();
     bar_->clear();
@@ -54,16 +55,33 @@ void EvalFeedback::becomeBusy() {
     const QString what = QString("Evaluating %1 (frame %2)…").arg(QString::fromStdString(node_)).arg(frame_);
     if (monitor_.active()) bar_->showProgress(monitor_.fraction(), QString::fromStdString(monitor_.text(now())));
     else bar_->showBusy(what);
-    badge_->showText(viewer_.image().isNull() ? what : QString("Stale — ") + what);
+    badge_->showText(badgeText(what));
+}
+
+QString EvalFeedback::badgeText(const QString& what) const {
+    if (partialShown_) return "Preview of the precompute so far (scene lit by its input map) — " + what;
+    return viewer_.image().isNull() ? what : QString("Stale — ") + what;
+}
+
+void EvalFeedback::onPartial(uint64_t revision, const QImage& image) {
+    if (!waiting_ || revision > revision_) return;  // as onProgress
+    // The exact relit image of the pixels done, upsampled: shown at once, even before the
+    // evaluation counts as slow (it is, if it precomputes).
+    viewer_.setError("");
+    viewer_.setImage(image);
+    partialShown_ = true;
+    if (busy_) badge_->showText(badgeText(QString::fromStdString(monitor_.text(now()))));
 }
 
 void EvalFeedback::onProgress(uint64_t revision, const nodes::ProgressReport& r) {
-    if (!waiting_ || revision != revision_) return;  // a superseded evaluation's last words
+    // An older revision's evaluation goes on when the newer request has the same cache key
+    // (PreviewSession answers both with it): its reports are this request's progress.
+    if (!waiting_ || revision > revision_) return;
     monitor_.update(r, now());
     if (!busy_) return;  // shown once the request is slow enough (kBusyAfterMs)
     const QString text = QString::fromStdString(monitor_.text(now()));
     bar_->showProgress(monitor_.fraction(), text);
-    badge_->showText((viewer_.image().isNull() ? QString() : QString("Stale — ")) + text);
+    badge_->showText(badgeText(text));
 }
 
 void EvalFeedback::shown(const PreviewUpdate& u) {
@@ -83,7 +101,7 @@ void EvalFeedback::cancel() {
     monitor_.reset();
     const QString what = QString("Evaluation of %1 cancelled").arg(QString::fromStdString(node_));
     bar_->showCancelled(what);
-    badge_->showText(viewer_.image().isNull() ? what : QString("Stale — ") + what);
+    badge_->showText(badgeText(what));
 }
 
 }  // namespace envy::gui

@@ -51,6 +51,9 @@ signals:
 private:
     void becomeBusy();
     void onProgress(uint64_t revision, const nodes::ProgressReport& r);
+    void onPartial(uint64_t revision, const QImage& image);
+    /// The badge's text for the running evaluation.
+    QString badgeText(const QString& what) const;
     double now() const { return clock_.elapsed() / 1000.0; }
 
     Preview& preview_;
@@ -63,6 +66,7 @@ private:
     QElapsedTimer clock_;
     nodes::ProgressMonitor monitor_;
     bool waiting_ = false, busy_ = false;
+    bool partialShown_ = false;  ///< the viewer shows the precompute's partial image
     uint64_t revision_ = 0;
     std::string node_;
     int frame_ = 0;

@@ -118,30 +118,45 @@ int runGuiBench(const QStringList& args) {
                      w.viewer().error().toLocal8Bit().constData());
         return 2;
     }
+    // As `envylight bench`'s graph section: a Contrast after the last stage (the sky's
+    // Brightness), whose change only re-composes the layers' renders.
+    doc.graph().addNode("envy.Contrast", "bench_contrast");
+    doc.graph().disconnect({"sky_merge", "layers"});
+    doc.graph().connect({"sky_tint", "layers"}, {"bench_contrast", "layers"});
+    doc.graph().connect({"bench_contrast", "layers"}, {"sky_merge", "layers"});
+    if (!waitFor(settled, 10 * 60 * 1000)) return 2;
     RepaintWatch watch(w);
     watch.clock.start();
-    nlohmann::json out, evalMs;
+    // When the result reaches the window (before its repaint), to split the latency.
+    qint64 arrivedNs = -1;
+    QObject::connect(&w.preview(), &Preview::updated, &w, [&](const PreviewUpdate&) {
+        if (arrivedNs < 0) arrivedNs = watch.clock.nsecsElapsed();
+    });
+    nlohmann::json out, evalMs, arriveMs;
     // Times \p runs changes; change(i) runs inside the posted event and makes the i-th.
     auto time = [&](const char* key, const char* node, const std::function<void(int)>& change) -> bool {
         doc.select(node);
         if (!waitFor(settled, 60000)) return false;
-        std::vector<double> ms, eval;
+        std::vector<double> ms, eval, arrive;
         for (int i = 0; i < runs; ++i) {
             HeapReserve::waitIdle();  // as the time between a user's edits lets it refill
             waitFor([] { return false; }, 30);  // the window idles
             watch.arm(w.viewer().image().cacheKey());
             const qint64 t0 = watch.clock.nsecsElapsed();
+            arrivedNs = -1;
             QMetaObject::invokeMethod(&w, [&, i] {
                 change(i);
                 watch.setRevision(doc.graph().revision());
             }, Qt::QueuedConnection);
             if (!waitFor([&] { return watch.doneNs() >= 0; }, 60000)) return false;
             ms.push_back((watch.doneNs() - t0) / 1e6);
+            arrive.push_back((arrivedNs - t0) / 1e6);
             eval.push_back(w.lastEvalMs());
             if (!w.viewer().error().isEmpty()) return false;
         }
         out[key] = median(ms);
         evalMs[key] = median(eval);
+        arriveMs[key] = median(arrive);
         return true;
     };
     auto spin = [&](const char* param, double base, double step) {
@@ -165,7 +180,8 @@ int runGuiBench(const QStringList& args) {
         send(QEvent::MouseButtonRelease, b);
     };
     const bool ok = time("brightness", "sky_tint", spin("scale", 1.0, 0.01)) &&
-                    time("contrast", "shadow_contrast", spin("alpha", 1.5, 0.01)) &&
+                    time("contrast", "bench_contrast", spin("alpha", 1.0, 0.01)) &&
+                    time("shadow_contrast", "shadow_contrast", spin("alpha", 1.5, 0.01)) &&
                     time("selection_eps", "sky_select", spin("eps_scale", 1.0, 0.01)) &&
                     time("blur", "shadow_blur", spin("size", 0.02, 0.001)) && time("translation", "sun_move", paintTarget);
     if (!ok) {
@@ -179,7 +195,8 @@ int runGuiBench(const QStringList& args) {
                                    {"runs", runs},
                                    {"graph", graphPath.toStdString()},
                                    {"image", std::to_string(w.viewer().image().width()) + "x" + std::to_string(w.viewer().image().height())},
-                                   {"eval_ms", evalMs}};
+                                   {"eval_ms", evalMs},
+                                   {"result_ms", arriveMs}};
     std::printf("%s\n", result.dump().c_str());
     std::fflush(stdout);
     return 0;

@@ -65,6 +65,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     feedback_ = new EvalFeedback(*preview_, *viewer_, *scene_, this);
     statusBar()->addPermanentWidget(feedback_->progressBar());
     addDockWidget(Qt::BottomDockWidgetArea, feedback_->messages());
+    resizeDocks({feedback_->messages()}, {90}, Qt::Vertical);  // a few rows; the graph keeps its room
     connect(feedback_->messages(), &MessagesPanel::nodeActivated, this, [this](const QString& id) { doc_->select(id.toStdString()); });
     connect(feedback_, &EvalFeedback::resumeRequested, this, [this] { updatePreview(); });
 

@@ -27,7 +27,8 @@ Preview::Preview(QObject* parent) : QObject(parent) {
     }
     session_ = std::make_unique<PreviewSession>(
         evaluator_, [this](const PreviewResult& r) { onResult(r); },
-        [this](uint64_t revision, const ProgressReport& r) { onProgress(revision, r); });
+        [this](uint64_t revision, const ProgressReport& r) { onProgress(revision, r); },
+        [this](uint64_t revision, const std::string&, std::shared_ptr<const ImageRgb> image) { onPartial(revision, *image); });
 }
 
 Preview::~Preview() { session_.reset(); }
@@ -68,6 +69,18 @@ void Preview::onResult(const PreviewResult& r) {
 void Preview::onProgress(uint64_t revision, const ProgressReport& r) {
     // Reports come at most every ~1% of a step: posting each is cheap.
     QMetaObject::invokeMethod(this, [this, revision, r] { emit progressed(revision, r); }, Qt::QueuedConnection);
+}
+
+void Preview::onPartial(uint64_t revision, const ImageRgb& image) {
+    auto display = currentDisplay();
+    if (!display) return;
+    QImage q;
+    try {
+        q = toDisplayImage(image, *display);
+    } catch (const std::exception&) {
+        return;  // the final result reports display errors
+    }
+    QMetaObject::invokeMethod(this, [this, revision, q] { emit partial(revision, q); }, Qt::QueuedConnection);
 }
 
 std::shared_ptr<const DisplayTransform> Preview::currentDisplay() const {

@@ -65,10 +65,13 @@ signals:
     /// A progress report of the running evaluation (of the request of Graph revision
     /// \p revision), on the GUI thread.
     void progressed(uint64_t revision, const envy::nodes::ProgressReport& report);
+    /// The running evaluation's partial image (the precompute's so far), display-encoded.
+    void partial(uint64_t revision, const QImage& image);
 
 private:
     void onResult(const nodes::PreviewResult& r);  // worker thread
     void onProgress(uint64_t revision, const nodes::ProgressReport& r);  // worker thread
+    void onPartial(uint64_t revision, const ImageRgb& image);             // worker thread
     void deliver(const PreviewUpdate& u);          // GUI thread
 
     std::shared_ptr<const DisplayTransform> currentDisplay() const;

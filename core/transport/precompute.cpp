@@ -257,7 +257,9 @@ PrecomputeStats precomputeTransport(const Scene& scene, const RayTracer& tracer,
             w.rows.assign(size_t(count) * texels, Rgb(0));
             shadeBlock(w, blockPixels);
             traceBlock(w);
-            sink(blockPixels, std::span<const Rgb>(w.rows.data(), size_t(count) * texels));
+            const std::span<const Rgb> rows(w.rows.data(), size_t(count) * texels);
+            sink(blockPixels, rows);
+            if (options.observer) options.observer(blockPixels, rows);
         }
     });
     tracker.throwIfCancelled();

@@ -40,6 +40,8 @@ struct PrecomputeOptions {
     /// Pixels per sink call, consecutive in visiting order; also the unit of parallel work.
     uint32_t blockPixels = 16;
     PixelOrder order = PixelOrder::CoarseToFine;
+    /// Also handed every finished block, after the sink (e.g. a ProgressiveRender).
+    RowBlockSink observer;
 };
 
 /// The coarsest grid step of PixelOrder::CoarseToFine.

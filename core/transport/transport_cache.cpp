@@ -358,7 +358,7 @@ std::shared_ptr<TransportCache> TransportCache::build(const Scene& scene, const 
 
 std::shared_ptr<TransportCache> TransportCache::openOrBuild(const Scene& scene, const std::string& cacheDir,
                                                             ProgressFn progress, bool* built,
-                                                            std::string* warning) {
+                                                            std::string* warning, const PrecomputeOptions& options) {
     validateTransportSettings(scene);
     if (built) *built = false;
     if (warning) warning->clear();
@@ -388,7 +388,7 @@ std::shared_ptr<TransportCache> TransportCache::openOrBuild(const Scene& scene, 
         }
         fs::remove(path, ec);  // free its space before writing the new one
     }
-    auto cache = build(scene, path, std::move(progress));
+    auto cache = build(scene, path, std::move(progress), nullptr, options);
     if (built) *built = true;
     if (warning) *warning = why;
     return cache;

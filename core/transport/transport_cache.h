@@ -57,9 +57,11 @@ public:
     /// not used (corrupt, truncated, stale). \p built tells whether it was computed.
     /// Throws envy::Cancelled if \p progress cancels (no file is left behind), envy::Error
     /// if the directory or file cannot be written.
+    /// \p options reach the precompute (its visiting order and observer).
     static std::shared_ptr<TransportCache> openOrBuild(const Scene& scene, const std::string& cacheDir,
                                                        ProgressFn progress = {}, bool* built = nullptr,
-                                                       std::string* warning = nullptr);
+                                                       std::string* warning = nullptr,
+                                                       const PrecomputeOptions& options = {});
 
     /// Opens an existing cache file. Throws envy::Error(path, why) if it is missing,
     /// unreadable, corrupt, truncated, stale or (when \p expectedKey ≠ 0) for another key.

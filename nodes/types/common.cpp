@@ -1,10 +1,15 @@
 #include "nodes/types/common.h"
 
+#include <chrono>
+#include <mutex>
+
 #include <nlohmann/json.hpp>
 
 #include "core/edit/stroke_transport.h"
 #include "core/edit/strokes.h"
 #include "core/prt/prt_cache.h"
+#include "core/transport/progressive_render.h"
+#include "core/transport/render_exact.h"
 #include "core/transport/transport_cache.h"
 #include "nodes/resources.h"
 
@@ -17,6 +22,7 @@ void addLayerParam(NodeDeclBuilder& b, const char* what) {
 LayerTarget layerParam(const EvalContext& ctx) { return parseLayerTarget(ctx.getEnum("layer"), "layer"); }
 
 namespace {
+constexpr int kPartialEveryMs = 300;
 // Keys of a scene's store (SceneValue::resources()); the store belongs to one scene.
 constexpr uint64_t kTransportSlot = 1;
 constexpr uint64_t kTracerSlot = 2;
@@ -31,10 +37,31 @@ struct TracerHolder {
 };
 }  // namespace
 
-std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx) {
+std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx, const CubeMap* previewLight) {
     return scene.resources().acquire<TransportSource>(kTransportSlot, [&]() -> std::shared_ptr<const TransportSource> {
         std::string warning;
-        auto cache = TransportCache::openOrBuild(scene.scene(), scene.cacheDir(), ctx.progress("transport precompute"), nullptr, &warning);
+        // While it is precomputed, the scene lit by previewLight, exactly, for what is done
+        // (coarse to fine), handed to the GUI every kPartialEveryMs.
+        PrecomputeOptions options;
+        std::unique_ptr<ProgressiveRender> partial;
+        std::mutex emitMu;
+        auto last = std::chrono::steady_clock::now();
+        if (previewLight) {
+            const Scene& sc = scene.scene();
+            partial = std::make_unique<ProgressiveRender>(sc.camera.width, sc.camera.height,
+                                                          lightForTransport(*previewLight, sc.transport.lightFaceRes));
+            options.observer = [&](std::span<const uint32_t> pixels, std::span<const Rgb> rows) {
+                partial->add(pixels, rows);
+                std::unique_lock lock(emitMu, std::try_to_lock);  // one thread emits; the others go on
+                if (!lock.owns_lock()) return;
+                const auto now = std::chrono::steady_clock::now();
+                if (now - last < std::chrono::milliseconds(kPartialEveryMs)) return;
+                last = now;
+                ctx.partialImage(std::make_shared<const ImageRgb>(partial->image()));
+            };
+        }
+        auto cache = TransportCache::openOrBuild(scene.scene(), scene.cacheDir(), ctx.progress("transport precompute"), nullptr,
+                                                 &warning, options);
         if (!warning.empty()) ctx.warn(warning);
         return cache;
     });
@@ -66,8 +93,9 @@ std::shared_ptr<const SharpBackground> sceneBackground(const SceneValue& scene, 
 }
 
 std::shared_ptr<const CompressedTransport> sceneCompressedTransport(const SceneValue& scene,
-                                                                    const CompressionSettings& settings, EvalContext& ctx) {
-    auto source = sceneTransport(scene, ctx);
+                                                                    const CompressionSettings& settings, EvalContext& ctx,
+                                                                    const CubeMap* previewLight) {
+    auto source = sceneTransport(scene, ctx, previewLight);
     return scene.resources().acquire<CompressedTransport>(compressedSlot(settings), [&] {
         std::string warning;
         const std::string dir = scene.cacheDir().empty() ? TransportCache::defaultCacheDir() : scene.cacheDir();

@@ -22,7 +22,10 @@ LayerTarget layerParam(const EvalContext& ctx);
 
 /// The exact transport of \p scene (core/transport's disk cache), opened — or precomputed,
 /// reporting progress to \p ctx — on first use and shared by every node that reads the scene.
-std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx);
+/// While it is precomputed, \p previewLight (if given) lights the partial images handed to
+/// EvalContext::partialImage (core/transport/progressive_render.h).
+std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx,
+                                                      const CubeMap* previewLight = nullptr);
 /// The scene's ray tracer, built once.
 std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene);
 /// t̄ of \p pixels (core/edit/stroke_transport.h) at \p editFaceRes, memoized in the
@@ -34,7 +37,8 @@ std::shared_ptr<const StrokeTransport> strokeTransport(const TransportSource& tr
 std::shared_ptr<const SharpBackground> sceneBackground(const SceneValue& scene, int envFaceRes, EvalContext& ctx);
 /// The scene's wavelet-compressed transport for \p settings (core/prt's disk cache), made once.
 std::shared_ptr<const CompressedTransport> sceneCompressedTransport(const SceneValue& scene,
-                                                                    const CompressionSettings& settings, EvalContext& ctx);
+                                                                    const CompressionSettings& settings, EvalContext& ctx,
+                                                                    const CubeMap* previewLight = nullptr);
 
 /// Strokes of a Strokes parameter, parsed by core/edit (errors name the parameter).
 StrokeSet strokesParam(const EvalContext& ctx, const char* name);

@@ -60,9 +60,10 @@ void evaluate(EvalContext& ctx) {
     if (envmap && show != "sum") throw Error("show '" + show + "' needs layers; an envmap renders as 'sum'");
     CompressionSettings settings;
     settings.terms = ctx.getInt("terms");
-    auto transport = sceneCompressedTransport(*scene, settings, ctx);
     const bool sharp = ctx.getEnum("background") == "sharp";
 
+    // The light first: a scene evaluated for the first time then precomputes its transport
+    // with a light to preview it by (the Select's input map, or this envmap), coarse to fine.
     std::shared_ptr<const LinearMap> light;
     ImageLayer which = ImageLayer::Sum;
     if (envmap) {
@@ -74,6 +75,7 @@ void evaluate(EvalContext& ctx) {
                 : which == ImageLayer::Background ? in->backgroundLinear()
                                                   : LinearMap::sum(*in->foregroundLinear(), *in->backgroundLinear());
     }
+    auto transport = sceneCompressedTransport(*scene, settings, ctx, &light->map());
     // A basis's render depends on the transport, its compression and the background mode.
     const uint64_t key = Hasher().str("envy.Render").pod(transport->sourceKey()).pod(settings.hash()).pod(sharp).digest();
     std::vector<const MapBasis*> bases;

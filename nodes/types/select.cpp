@@ -35,7 +35,7 @@ void evaluate(EvalContext& ctx) {
     opts.epsScale = float(ctx.getFloat("eps_scale"));
     opts.meanAlbedo = scene->scene().meanAlbedo();
     const StrokeSet strokes = strokesParam(ctx, "strokes");
-    auto transport = sceneTransport(*scene, ctx);
+    auto transport = sceneTransport(*scene, ctx, &env->map());  // the partial preview is lit by the input map
     // selectFeature() split in two so the averaged rows of unchanged strokes are reused.
     const int w = transport->width(), h = transport->height(), res = env->map().faceRes();
     auto in = strokeTransport(*transport, rasterizeGroup(strokes, "in", w, h), res, ctx);

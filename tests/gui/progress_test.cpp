@@ -126,10 +126,19 @@ TEST_F(ProgressTest, APrecomputeShowsItsStepAndTimeLeftAndCancelStopsIt) {
     EXPECT_TRUE(bar().text().contains(QRegularExpression("^(sel|render): transport precompute — \\d+%, ")))
         << bar().text().toStdString();
     // The estimate comes once 1 % and half a second are done.
-    ASSERT_TRUE(waitFor([&] { return bar().text().contains(" left") || bar().text().contains("almost done"); }))
+    ASSERT_TRUE(waitFor([&] { return bar().text().contains(QRegularExpression("about .* left$|almost done$")); }))
         << bar().text().toStdString();
     EXPECT_GT(bar().permille(), 0);
     EXPECT_TRUE(bar().cancelButton()->isVisible());
+    // Coarse to fine: the viewer shows the scene lit exactly as far as the transport goes.
+    ASSERT_TRUE(waitFor([&] { return w_->feedback().staleBadge()->text().startsWith("Preview of the precompute so far"); }))
+        << w_->feedback().staleBadge()->text().toStdString();
+    const QImage partial = w_->viewer().image();
+    EXPECT_EQ(partial.size(), QSize(256, 256));
+    int lit = 0;
+    for (int y = 0; y < partial.height(); y += 8)
+        for (int x = 0; x < partial.width(); x += 8) lit += qGray(partial.pixel(x, y)) > 0;
+    EXPECT_GT(lit, 32 * 32 / 2) << "the 8-grid covers the whole image early";
     bar().cancelButton()->click();
     ASSERT_TRUE(waitFor([&] { return !w_->preview().busy(); }, 5000));
     EXPECT_TRUE(bar().text().contains("cancelled")) << bar().text().toStdString();
@@ -153,13 +162,16 @@ TEST_F(ProgressTest, AnImageStaysMarkedStaleAndAFixedSceneReplacesTheOldError) {
     ASSERT_TRUE(waitFor([&] { return w_->shownRevision() == graph().revision() && !w_->viewer().error().isEmpty(); }));
     EXPECT_TRUE(w_->graphScene().nodeItem("scene")->failed());
     EXPECT_TRUE(w_->feedback().messages()->rows().join("\n").contains("error\tscene\t")) << w_->feedback().messages()->rows().join("\n").toStdString();
-    // Fixed to the slow scene: while it precomputes the old error is gone, the last image
-    // stays under the stale badge.
+    // Fixed to the slow scene: while it precomputes the old error is gone; the last image
+    // stays under the stale badge until the precompute's first partial image replaces it.
     graph().setParam("scene", "file", std::string("slow.scene.json"));
     ASSERT_TRUE(waitFor([&] { return w_->feedback().staleBadge()->isVisible(); }));
     EXPECT_TRUE(w_->viewer().error().isEmpty()) << w_->viewer().error().toStdString();
-    EXPECT_TRUE(w_->feedback().staleBadge()->text().startsWith("Stale — "));
-    EXPECT_EQ(w_->viewer().image(), before);
+    const QString badge = w_->feedback().staleBadge()->text();
+    if (badge.startsWith("Stale — ")) EXPECT_EQ(w_->viewer().image(), before);
+    else EXPECT_TRUE(badge.startsWith("Preview of the precompute so far")) << badge.toStdString();
+    ASSERT_TRUE(waitFor([&] { return w_->feedback().staleBadge()->text().startsWith("Preview of the precompute so far"); }));
+    EXPECT_EQ(w_->viewer().image().size(), QSize(256, 256));
     w_->feedback().cancel();
     ASSERT_TRUE(waitFor([&] { return !w_->preview().busy(); }, 5000));
 }

@@ -110,3 +110,64 @@ TEST(PrecomputeOrder, TheCacheFileIsByteIdenticalToOneBuiltInRasterOrder) {
 
 }  // namespace
 }  // namespace envy
+
+#include "core/transport/progressive_render.h"
+#include "core/transport/render_exact.h"
+
+namespace envy {
+namespace {
+
+TEST(ProgressiveRender, ShowsTheCoarseGridUpsampledThenTheExactRender) {
+    // The precompute's observer feeds it; stopped after the 8-grid (cancelled), every pixel
+    // shows its 8-grid anchor's exact value; complete, it is the exact render T·L.
+    const Scene scene = orderScene();
+    const int n = scene.transport.lightFaceRes;
+    const CubeMap light = lightForTransport(test::syntheticSky(8), n);
+    const auto exact = precomputeInMemory(scene);
+    const ImageRgb reference = renderExact(*exact, light);
+    const int w = scene.camera.width, h = scene.camera.height;
+    const size_t coarse = size_t((w + 7) / 8) * size_t((h + 7) / 8);
+
+    ProgressiveRender partial(w, h, light);
+    PrecomputeOptions opts;
+    opts.blockPixels = 1;
+    opts.observer = [&](std::span<const uint32_t> px, std::span<const Rgb> rows) { partial.add(px, rows); };
+    size_t done = 0;
+    tbb::task_arena one(1);  // one thread: the work stops exactly where asked
+    one.execute([&] {
+        EXPECT_THROW(precomputeInMemory(scene, [&](double f) { return (done = size_t(f * w * h + 0.5)) <= coarse; },
+                                        nullptr, opts),
+                     Cancelled);
+    });
+    EXPECT_GE(partial.fraction(), double(coarse) / (w * h) - 1e-9);
+    EXPECT_LT(partial.fraction(), 0.5);
+    const ImageRgb early = partial.image();
+    auto near = [](Rgb a, Rgb b) {
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(a[c] - b[c]) > 1e-5f * std::max(1.0f, std::abs(b[c]))) return false;
+        return true;
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t p = size_t(y) * size_t(w) + size_t(x);
+            // Done pixels show themselves (the 8-grid among them); the rest the anchor of a
+            // grid level that is done, the 8-grid's at worst.
+            bool matches = false;
+            for (int step : {1, 2, 4, 8}) {
+                const size_t anchor = size_t(y - y % step) * size_t(w) + size_t(x - x % step);
+                matches = matches || near(early.pixels[p], reference.pixels[anchor]);
+            }
+            ASSERT_TRUE(matches) << x << "," << y;
+            if (x % 8 == 0 && y % 8 == 0) ASSERT_TRUE(near(early.pixels[p], reference.pixels[p])) << x << "," << y;
+        }
+
+    ProgressiveRender full(w, h, light);
+    opts.observer = [&](std::span<const uint32_t> px, std::span<const Rgb> rows) { full.add(px, rows); };
+    precomputeInMemory(scene, {}, nullptr, opts);
+    EXPECT_DOUBLE_EQ(full.fraction(), 1.0);
+    const ImageRgb all = full.image();
+    for (size_t p = 0; p < all.pixels.size(); ++p) ASSERT_TRUE(near(all.pixels[p], reference.pixels[p])) << p;
+}
+
+}  // namespace
+}  // namespace envy
