@@ -124,7 +124,7 @@ void MainWindow::buildMenus() {
     file->addAction("&Save", this, [this] { onSave(); }, QKeySequence::Save);
     // Spelled out: QKeySequence::SaveAs and ::Redo are empty or differ on plain X11.
     file->addAction("Save &As…", this, [this] { onSaveAs(); }, QKeySequence("Ctrl+Shift+S"));
-    file->addAction("&Render…", this, [this] { renderDialog().show(); }, QKeySequence(Qt::CTRL | Qt::Key_R));
+    file->addAction("&Render…", this, [this] { renderDialog().show(); }, QKeySequence(tr("Ctrl+R")));
     file->addSeparator();
     file->addAction("&Quit", this, [this] { close(); }, QKeySequence::Quit);
 
