@@ -26,6 +26,16 @@ bool haveDisplayOrPlatform(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // --bench GRAPH (envylight bench's gui section, app/gui/gui_bench.h): its own arguments,
+    // on the offscreen platform when there is no display.
+    if (envy::gui::wantsBench(argc, argv)) {
+        if (!haveDisplayOrPlatform(argc, argv)) qputenv("QT_QPA_PLATFORM", "offscreen");
+        envy::HeapReserve::start();
+        QApplication app(argc, argv);
+        const int rc = envy::gui::runGuiBench(QApplication::arguments());
+        envy::HeapReserve::stop();
+        return rc;
+    }
     // The command line first, without Qt: --help and a wrong argument need no display.
     envy::nodes::GuiArgs args;
     try {
@@ -50,16 +60,7 @@ int main(int argc, char** argv) {
     }
 
     envy::HeapReserve::start();  // fresh previews come from touched memory (core/util/heap_reserve.h)
-    // --bench (envylight bench's gui section) runs without a display on the offscreen platform.
-    const bool bench = envy::gui::wantsBench(argc, argv);
-    if (bench && qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
-        qputenv("QT_QPA_PLATFORM", "offscreen");
     QApplication app(argc, argv);
-    if (bench) {
-        const int rc = envy::gui::runGuiBench(QApplication::arguments());
-        envy::HeapReserve::stop();
-        return rc;
-    }
     QApplication::setApplicationName("envyLight");
     int rc = 0;
     {

@@ -66,6 +66,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(feedback_->progressBar());
     addDockWidget(Qt::BottomDockWidgetArea, feedback_->messages());
     resizeDocks({feedback_->messages()}, {90}, Qt::Vertical);  // a few rows; the graph keeps its room
+    feedback_->messages()->hide();  // until there is a message
+    for (QAction* m : menuBar()->actions())  // Window → Messages shows a closed panel again
+        if (m->menu() && m->text() == "&Window") m->menu()->addAction(feedback_->messages()->toggleViewAction());
     connect(feedback_->messages(), &MessagesPanel::nodeActivated, this, [this](const QString& id) { doc_->select(id.toStdString()); });
     connect(feedback_, &EvalFeedback::resumeRequested, this, [this] { updatePreview(); });
 

@@ -1,6 +1,8 @@
 #include "app/gui/messages_panel.h"
 
+#include <QCloseEvent>
 #include <QHeaderView>
+#include <QShowEvent>
 #include <QTreeWidget>
 
 namespace envy::gui {
@@ -35,6 +37,17 @@ void MessagesPanel::setMessages(const QString& error, const QString& errorNode,
     for (const auto& [node, message] : warnings) add("warning", node, message, QColor(220, 160, 40));
     setWindowTitle(list_->topLevelItemCount() == 0 ? QString("Messages")
                                                     : QString("Messages (%1)").arg(list_->topLevelItemCount()));
+    if (list_->topLevelItemCount() > 0 && !dismissed_ && isHidden()) show();
+}
+
+void MessagesPanel::closeEvent(QCloseEvent* e) {
+    dismissed_ = true;
+    QDockWidget::closeEvent(e);
+}
+
+void MessagesPanel::showEvent(QShowEvent* e) {
+    dismissed_ = false;
+    QDockWidget::showEvent(e);
 }
 
 QStringList MessagesPanel::rows() const {

@@ -1,6 +1,8 @@
 #pragma once
 /// \file The Messages panel (a dock): the error and the warnings of the evaluation the
-/// viewer shows, one row per (node, message); activating a row selects its node.
+/// viewer shows, one row per (node, message); activating a row selects its node. Hidden
+/// until there is a message (the window keeps its room), and not opened again by new
+/// messages once the user closed it (Window → Messages shows it).
 #include <QDockWidget>
 #include <QPair>
 #include <QString>
@@ -23,8 +25,13 @@ public:
 signals:
     void nodeActivated(const QString& id);
 
+protected:
+    void closeEvent(QCloseEvent* e) override;
+    void showEvent(QShowEvent* e) override;
+
 private:
     QTreeWidget* list_;
+    bool dismissed_ = false;  ///< closed by the user: messages do not open it again
 };
 
 }  // namespace envy::gui
