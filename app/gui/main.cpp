@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "app/gui/gui_bench.h"
 #include "app/gui/main_window.h"
 #include "app/gui/screenshot.h"
 #include "core/util/error.h"
@@ -25,6 +26,16 @@ bool haveDisplayOrPlatform(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // --bench GRAPH (envylight bench's gui section, app/gui/gui_bench.h): its own arguments,
+    // on the offscreen platform when there is no display.
+    if (envy::gui::wantsBench(argc, argv)) {
+        if (!haveDisplayOrPlatform(argc, argv)) qputenv("QT_QPA_PLATFORM", "offscreen");
+        envy::HeapReserve::start();
+        QApplication app(argc, argv);
+        const int rc = envy::gui::runGuiBench(QApplication::arguments());
+        envy::HeapReserve::stop();
+        return rc;
+    }
     // The command line first, without Qt: --help and a wrong argument need no display.
     envy::nodes::GuiArgs args;
     try {

@@ -57,9 +57,11 @@ public:
     /// not used (corrupt, truncated, stale). \p built tells whether it was computed.
     /// Throws envy::Cancelled if \p progress cancels (no file is left behind), envy::Error
     /// if the directory or file cannot be written.
+    /// \p options reach the precompute (its visiting order and observer).
     static std::shared_ptr<TransportCache> openOrBuild(const Scene& scene, const std::string& cacheDir,
                                                        ProgressFn progress = {}, bool* built = nullptr,
-                                                       std::string* warning = nullptr);
+                                                       std::string* warning = nullptr,
+                                                       const PrecomputeOptions& options = {});
 
     /// Opens an existing cache file. Throws envy::Error(path, why) if it is missing,
     /// unreadable, corrupt, truncated, stale or (when \p expectedKey ≠ 0) for another key.
@@ -68,8 +70,10 @@ public:
                                                 bool verifyRows = true);
 
     /// Computes \p scene's transport into \p path (atomically; the parent must exist).
+    /// \p options choose the visiting order; the file is the same whatever they are.
     static std::shared_ptr<TransportCache> build(const Scene& scene, const std::string& path,
-                                                 ProgressFn progress = {}, PrecomputeStats* stats = nullptr);
+                                                 ProgressFn progress = {}, PrecomputeStats* stats = nullptr,
+                                                 const PrecomputeOptions& options = {});
 
     /// The key of \p scene's cache: transportKey(scene) with the format version.
     static uint64_t keyFor(const Scene& scene);

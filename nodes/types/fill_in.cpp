@@ -31,7 +31,7 @@ void evaluate(EvalContext& ctx) {
                     "background of the map it split, Lb = min(L, L̂), and after an edit Lf + Lb is no longer that map "
                     "(filling it would leave a Contrast α = 0 hole black; filling the original would undo the edit). "
                     "Connect Fill In directly after the Select or Read Layers, and the edits after it");
-    ctx.setOutput("layers", LayersValue::make(fillIn(in->toLayers(), *in->selectionMask(), ctx.progress()), in->selectionMask()));
+    ctx.setOutput("layers", LayersValue::make(fillIn(in->toLayers(), *in->selectionMask(), ctx.progress("fill-in")), in->selectionMask()));
 }
 
 }  // namespace
