@@ -29,6 +29,9 @@ constexpr size_t kBlock = size_t(8) << 20;
 constexpr long kPages = long(kBlock / 4096);
 
 TEST(HeapReserve, ResultsComeFromTouchedMemoryAndTheReserveRefills) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer replaces glibc's malloc, whose top-of-heap reserve this measures";
+#endif
 #ifndef __GLIBC__
     GTEST_SKIP() << "the reserve steers glibc's malloc only";
 #endif
