@@ -9,12 +9,14 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "nodes/param.h"
 #include "nodes/registry.h"
+#include "nodes/viewer_state.h"
 
 namespace envy::nodes {
 
@@ -61,6 +63,9 @@ struct GraphData {
     FrameRange frames;
     /// Folder that relative paths in parameters are resolved against (the graph file's).
     std::string baseDir;
+    /// The file's optional `viewer` block (how the GUI showed images when it was saved);
+    /// never evaluated, written back only if present.
+    std::optional<ViewerState> viewer;
 
     const Node* findNode(std::string_view id) const;
     /// The output feeding input \p to, or nullptr.

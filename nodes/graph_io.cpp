@@ -32,6 +32,7 @@ GraphData buildGraph(const json& doc, const NodeRegistry& reg, const std::string
     GraphData g;
     g.baseDir = baseDir;
     if (doc.contains("frames")) g.frames = {doc["frames"]["start"].get<int>(), doc["frames"]["end"].get<int>()};
+    if (doc.contains("viewer")) g.viewer = viewerStateFromJson(doc["viewer"]);
     std::string why;
     for (const json& nj : doc["nodes"]) {
         auto n = std::make_shared<Node>();
@@ -246,6 +247,7 @@ std::string graphToText(const GraphData& g, const std::string& fileDir) {
     ordered_json connections = ordered_json::array();
     for (const Connection& c : cs) connections.push_back({{"from", c.from.str()}, {"to", c.to.str()}});
     doc["connections"] = connections;
+    if (g.viewer) doc["viewer"] = ordered(viewerStateToJson(*g.viewer));
     std::string out;
     print(doc, 0, out, 1);
     return out + "\n";

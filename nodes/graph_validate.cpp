@@ -22,8 +22,10 @@ public:
     Validator(const std::string& source, const NodeRegistry& reg) : source_(source), reg_(reg) {}
 
     std::vector<GraphDiagnostic> run(const json& doc) {
-        if (!checkKeys(doc, "", {"format", "version", "frames", "nodes", "connections"}, "")) return out_;
+        if (!checkKeys(doc, "", {"format", "version", "frames", "nodes", "connections", "viewer"}, "")) return out_;
         if (doc.contains("frames")) frames(doc["frames"]);
+        if (doc.contains("viewer"))
+            for (const ViewerStateProblem& p : validateViewerJson(doc["viewer"])) report("/viewer" + p.pointer, "", p.what);
         if (!doc.contains("nodes")) report("", "", "missing key 'nodes'");
         else nodes(doc["nodes"]);
         if (doc.contains("connections")) connections(doc["connections"]);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -159,6 +160,20 @@ std::string groupWhere(const StrokeSet& set, const char* group) {
 
 std::vector<uint32_t> rasterizeGroup(const StrokeSet& set, const char* group, int width, int height) {
     return rasterizeStrokes(groupOf(set, group), width, height, groupWhere(set, group));
+}
+
+float distanceToStroke(const Stroke& stroke, Vec2 p) {
+    if (stroke.points.empty()) return std::numeric_limits<float>::infinity();
+    float best = glm::dot(p - stroke.points[0], p - stroke.points[0]);
+    for (size_t i = 1; i < stroke.points.size(); ++i)
+        best = std::min(best, segmentDistance2(p, stroke.points[i - 1], stroke.points[i]));
+    return std::sqrt(best);
+}
+
+int strokeAt(const std::vector<Stroke>& strokes, Vec2 p, float tolerance) {
+    for (size_t i = strokes.size(); i-- > 0;)  // last drawn first: it is drawn on top
+        if (distanceToStroke(strokes[i], p) <= strokes[i].radius + tolerance) return int(i);
+    return -1;
 }
 
 uint64_t hashStrokes(const StrokeSet& set) {

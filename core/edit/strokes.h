@@ -56,6 +56,14 @@ std::string groupWhere(const StrokeSet& set, const char* group);
 /// rasterizeStrokes() of one group of \p set, named "in", "out", "reference" or "target".
 std::vector<uint32_t> rasterizeGroup(const StrokeSet& set, const char* group, int width, int height);
 
+/// Distance in pixels from \p p to the centre line of \p stroke (for a dab, to its point);
+/// infinite for a stroke without points.
+float distanceToStroke(const Stroke& stroke, Vec2 p);
+/// The index of the stroke of \p strokes under \p p — within its radius plus \p tolerance
+/// pixels of its centre line — the last drawn (the one on top) if several; -1 if none. For
+/// erasing a stroke by clicking on it.
+int strokeAt(const std::vector<Stroke>& strokes, Vec2 p, float tolerance = 0.0f);
+
 /// Stable 64-bit hash of a stroke set (cache keys).
 uint64_t hashStrokes(const StrokeSet& strokes);
 

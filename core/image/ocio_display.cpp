@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -118,9 +119,50 @@ void checkLooks(const std::string& where, const OCIO::ConstConfigRcPtr& c, const
 
 }  // namespace
 
+const std::vector<std::string>& displayChannelsNames() {
+    static const std::vector<std::string> names = {"rgb", "r", "g", "b", "luminance"};
+    return names;
+}
+
+const char* displayChannelsName(DisplayChannels c) { return displayChannelsNames()[size_t(c)].c_str(); }
+
+bool parseDisplayChannels(const std::string& name, DisplayChannels& out) {
+    const std::vector<std::string>& names = displayChannelsNames();
+    for (size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) {
+            out = DisplayChannels(i);
+            return true;
+        }
+    return false;
+}
+
+namespace {
+
+/// The 3×3 matrix (row-major, in OCIO's 4×4 layout) that puts \p c into all three channels;
+/// luminance uses the Rec.709 Y weights, the config's scene-linear primaries.
+std::array<double, 16> channelMatrix(DisplayChannels c) {
+    double w[3] = {0, 0, 0};
+    switch (c) {
+        case DisplayChannels::Red: w[0] = 1; break;
+        case DisplayChannels::Green: w[1] = 1; break;
+        case DisplayChannels::Blue: w[2] = 1; break;
+        case DisplayChannels::Luminance: w[0] = 0.2126, w[1] = 0.7152, w[2] = 0.0722; break;
+        case DisplayChannels::RGB: break;
+    }
+    std::array<double, 16> m{};
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) m[size_t(4 * r + k)] = w[k];
+    m[15] = 1;
+    return m;
+}
+
+}  // namespace
+
 struct DisplayTransform::Impl {
     std::string configPath, display, view, look;
     float exposure = 0.0f;
+    float gamma = 1.0f;
+    DisplayChannels channels = DisplayChannels::RGB;
     OCIO::ConstConfigRcPtr config;
     OCIO::ConstProcessorRcPtr processor;
     OCIO::ConstCPUProcessorRcPtr cpu;
@@ -145,8 +187,12 @@ DisplayTransform::DisplayTransform(const DisplaySettings& s) {
                                "\" (views: " + quotedList(views) + ")");
     if (!s.look.empty()) checkLooks(where, c, s.look);
     if (!std::isfinite(s.exposure)) throw Error(where, "exposure must be a finite number of stops");
+    if (!std::isfinite(s.gamma) || !(s.gamma > 0.0f)) throw Error(where, "gamma must be a positive finite number");
+    if (int(s.channels) < 0 || int(s.channels) > int(DisplayChannels::Luminance)) throw Error(where, "unknown channel view");
     impl->look = s.look;
     impl->exposure = s.exposure;
+    impl->gamma = s.gamma;
+    impl->channels = s.channels;
     if (!c->getColorSpace(OCIO::ROLE_SCENE_LINEAR))
         throw Error(where, "the OCIO config has no scene_linear role (envyLight's images are scene-linear)");
 
@@ -159,11 +205,28 @@ DisplayTransform::DisplayTransform(const DisplaySettings& s) {
         dvt->setView(impl->view.c_str());
         auto pipeline = OCIO::LegacyViewingPipeline::Create();
         pipeline->setDisplayViewTransform(dvt);
+        // In scene-linear: the channel view first (so R shows the red radiance as grey
+        // through the view, and Y is the luminance of the linear colour), then the exposure.
+        auto linearCC = OCIO::GroupTransform::Create();
+        if (s.channels != DisplayChannels::RGB) {
+            auto m = OCIO::MatrixTransform::Create();
+            m->setMatrix(channelMatrix(s.channels).data());
+            linearCC->appendTransform(m);
+        }
         if (s.exposure != 0.0f) {
             auto ec = OCIO::ExposureContrastTransform::Create();
             ec->setStyle(OCIO::EXPOSURE_CONTRAST_LINEAR);  // linear style: out = in · 2^exposure
             ec->setExposure(s.exposure);
-            pipeline->setLinearCC(ec);
+            linearCC->appendTransform(ec);
+        }
+        if (linearCC->getNumTransforms() > 0) pipeline->setLinearCC(linearCC);
+        if (s.gamma != 1.0f) {
+            // On display-encoded values: v^(1/gamma); negatives are clamped to 0 (OCIO's default).
+            auto e = OCIO::ExponentTransform::Create();
+            const double p = 1.0 / double(s.gamma);
+            const double v[4] = {p, p, p, 1.0};
+            e->setValue(v);
+            pipeline->setDisplayCC(e);
         }
         if (!s.look.empty()) {
             pipeline->setLooksOverride(s.look.c_str());
@@ -220,6 +283,8 @@ const std::string& DisplayTransform::display() const { return impl_->display; }
 const std::string& DisplayTransform::view() const { return impl_->view; }
 const std::string& DisplayTransform::look() const { return impl_->look; }
 float DisplayTransform::exposure() const { return impl_->exposure; }
+float DisplayTransform::gamma() const { return impl_->gamma; }
+DisplayChannels DisplayTransform::channels() const { return impl_->channels; }
 std::string DisplayTransform::cacheId() const { return impl_->cpu->getCacheID(); }
 std::vector<std::string> DisplayTransform::displays() const { return displaysOf(impl_->config); }
 std::vector<std::string> DisplayTransform::looks() const { return looksOf(impl_->config); }

@@ -2,8 +2,8 @@
 /// \file Colour-managed display of scene-linear images through OpenColorIO.
 ///
 /// The previews of DESIGN.md's data flow ("Render → OCIO display → viewer/PNG") go through a
-/// DisplayTransform: scene-linear image → exposure (stops) → look → the display's view →
-/// display-encoded values. See docs/color-management.md.
+/// DisplayTransform: scene-linear image → channel view → exposure (stops) → look → the
+/// display's view → gamma → display-encoded values. See docs/color-management.md.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -12,6 +12,17 @@
 #include "core/image/image.h"
 
 namespace envy {
+
+/// Which channels a viewer shows (a compositor's viewer's R, G, B, Y keys): the colour, or one
+/// channel — or the Rec.709 luminance of the scene-linear colour — as grey.
+enum class DisplayChannels { RGB, Red, Green, Blue, Luminance };
+
+/// "rgb", "r", "g", "b", "luminance": the names graph files and the CLI use.
+const char* displayChannelsName(DisplayChannels c);
+/// The channels named \p name; false if it names none.
+bool parseDisplayChannels(const std::string& name, DisplayChannels& out);
+/// Every name parseDisplayChannels() takes, in enum order.
+const std::vector<std::string>& displayChannelsNames();
 
 /// What a viewer or `envylight render --display/--view/--look/--exposure` asks for.
 struct DisplaySettings {
@@ -23,6 +34,11 @@ struct DisplaySettings {
     /// applies a look inversely (OCIO's look syntax).
     std::string look;
     float exposure = 0.0f;  ///< stops: scene-linear values are multiplied by 2^exposure first
+    /// Display gamma: display-encoded values v become v^(1/gamma) after the view (OCIO's
+    /// "display CC", as Nuke's viewer gamma); 1 is none. Must be positive and finite.
+    float gamma = 1.0f;
+    /// Applied first, in scene-linear: one channel (or the luminance) copied to all three.
+    DisplayChannels channels = DisplayChannels::RGB;
 };
 
 /// A ready-to-apply OCIO processor for one DisplaySettings. Copies share the processor; apply()
@@ -48,6 +64,8 @@ public:
     const std::string& view() const;        ///< resolved view name (never empty)
     const std::string& look() const;        ///< as given (may be empty)
     float exposure() const;
+    float gamma() const;
+    DisplayChannels channels() const;
     /// Identifies the transform (OCIO's processor cache id): equal ids give equal pixels. For
     /// node-cache keys.
     std::string cacheId() const;
@@ -56,7 +74,7 @@ public:
     std::vector<std::string> displays() const;
     /// The views of \p display. \throws envy::Error if the display is unknown.
     std::vector<std::string> views(const std::string& display) const;
-    /// The config's looks.
+    /// The config's looks (menus list them; a look not among them is refused).
     std::vector<std::string> looks() const;
 
 private:

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "core/util/error.h"
@@ -120,6 +122,32 @@ TEST(Strokes, BadStrokesGetClearErrors) {
               std::string::npos);
     set.in[0] = {{Vec2(3.0f, 3.0f)}, 0.2f};  // a pixel corner, tiny brush: no centre inside
     EXPECT_NE(errorOf([&] { rasterizeGroup(set, "in", 32, 32); }).find("cover no pixel"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace envy
+
+namespace envy {
+namespace {
+
+TEST(Strokes, DistanceToAStrokeIsToItsNearestSegment) {
+    const Stroke line{{{0, 0}, {10, 0}, {10, 10}}, 2.0f};
+    EXPECT_FLOAT_EQ(distanceToStroke(line, {5, 3}), 3.0f);     // above the first segment
+    EXPECT_FLOAT_EQ(distanceToStroke(line, {13, 5}), 3.0f);    // beside the second
+    EXPECT_FLOAT_EQ(distanceToStroke(line, {-3, -4}), 5.0f);   // past the first end: to the point
+    const Stroke dab{{{4, 4}}, 1.0f};
+    EXPECT_FLOAT_EQ(distanceToStroke(dab, {7, 8}), 5.0f);
+    EXPECT_TRUE(std::isinf(distanceToStroke(Stroke{}, {0, 0})));
+}
+
+TEST(Strokes, StrokeAtFindsTheTopmostStrokeWithinItsRadius) {
+    const std::vector<Stroke> strokes = {Stroke{{{0, 0}, {20, 0}}, 3.0f}, Stroke{{{10, 2}}, 2.0f}, Stroke{{{40, 40}}, 1.0f}};
+    EXPECT_EQ(strokeAt(strokes, {5, 2.5f}), 0);
+    EXPECT_EQ(strokeAt(strokes, {10, 2}), 1);   // under both: the later one is on top
+    EXPECT_EQ(strokeAt(strokes, {5, 3.5f}), -1);
+    EXPECT_EQ(strokeAt(strokes, {5, 3.5f}, 1.0f), 0);  // the tolerance grows every radius
+    EXPECT_EQ(strokeAt(strokes, {41, 40}), 2);          // exactly on the rim counts
+    EXPECT_EQ(strokeAt({}, {0, 0}), -1);
 }
 
 }  // namespace

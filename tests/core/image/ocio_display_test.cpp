@@ -184,6 +184,41 @@ TEST(OcioDisplay, ParallelApplyEqualsPerPixelApply) {
     }
 }
 
+TEST(OcioDisplay, GammaRaisesDisplayValuesToOneOverGammaAfterTheView) {
+    DisplaySettings s = project("sRGB", "Standard");
+    s.gamma = 2.0f;
+    const DisplayTransform t(s);
+    EXPECT_FLOAT_EQ(t.gamma(), 2.0f);
+    for (double v : {0.0, 0.05, 0.18, 0.5, 1.0}) {
+        const Rgb out = t.apply(Rgb(float(v), float(v), float(v)));
+        EXPECT_NEAR(out.g, std::pow(srgbEncode(v), 0.5), 1e-4) << v;
+    }
+    // Gamma after exposure and the view: exposure +1 on 0.25 shows srgb(0.5)^(1/2).
+    s.exposure = 1.0f;
+    EXPECT_NEAR(DisplayTransform(s).apply(Rgb(0.25f, 0.25f, 0.25f)).r, std::pow(srgbEncode(0.5), 0.5), 1e-4);
+    s.gamma = 0.0f;
+    EXPECT_EQ(errorOf([&] { DisplayTransform{s}; }), projectConfig() + ": gamma must be a positive finite number");
+}
+
+TEST(OcioDisplay, ChannelViewsShowOneChannelOrTheLinearLuminanceAsGrey) {
+    const Rgb c(0.3f, 0.6f, 0.05f);
+    const double expected[5][3] = {{0.3, 0.6, 0.05}, {0.3, 0.3, 0.3}, {0.6, 0.6, 0.6}, {0.05, 0.05, 0.05},
+                                   {0.2126 * 0.3 + 0.7152 * 0.6 + 0.0722 * 0.05, 0, 0}};
+    for (int i = 0; i < 5; ++i) {
+        DisplaySettings s = project("sRGB", "Standard");
+        ASSERT_TRUE(parseDisplayChannels(displayChannelsNames()[size_t(i)], s.channels));
+        EXPECT_EQ(int(s.channels), i);
+        const Rgb out = DisplayTransform(s).apply(c);
+        const double r = expected[i][0], g = i == 4 ? r : expected[i][1], b = i == 4 ? r : expected[i][2];
+        EXPECT_NEAR(out.r, srgbEncode(r), 1e-4) << i;
+        EXPECT_NEAR(out.g, srgbEncode(g), 1e-4) << i;
+        EXPECT_NEAR(out.b, srgbEncode(b), 1e-4) << i;
+    }
+    DisplayChannels c2;
+    EXPECT_FALSE(parseDisplayChannels("alpha", c2));
+    EXPECT_STREQ(displayChannelsName(DisplayChannels::Luminance), "luminance");
+}
+
 TEST(OcioDisplay, UnknownNamesListTheValidOnes) {
     const std::string cfg = projectConfig();
     EXPECT_EQ(errorOf([&] { DisplayTransform(project("sRGB", "Filmic")); }),
