@@ -39,7 +39,8 @@ SlotKey slotKeyAction(bool graphFocused, bool hasSelection);
 /// The wipe between two images drawn through the same view transform.
 struct Wipe {
     bool on = false;
-    std::string b;          ///< the node compared with the shown one (A)
+    std::string a;          ///< the shown node (for the label; the viewer's image is A's)
+    std::string b;          ///< the node compared with it
     double position = 0.5;  ///< the line, as a fraction of the image width
 
     /// The line's x in image pixels of an image \p width wide.

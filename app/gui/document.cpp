@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "nodes/graph_file.h"
+#include "nodes/stroke_edit.h"
 
 namespace envy::gui {
 
@@ -31,13 +32,20 @@ void Document::open(const std::string& path) {
     GraphData data = loadGraph(path, graph_.registry());  // throws before anything changes
     path_ = std::filesystem::absolute(path).lexically_normal().string();
     viewed_.clear();
+    const std::optional<ViewerState> viewer = data.viewer;
     graph_.reset(std::move(data));
     savedRevision_ = graph_.revision();
     emit fileStateChanged();
+    if (viewer) {  // a file without the block keeps the viewer as it is
+        viewerState_ = *viewer;
+        emit viewerStateLoaded();
+    }
 }
 
 void Document::save(const std::string& path) {
-    saveGraph(graph_.data(), path);
+    GraphData data = graph_.data();  // nodes are shared: a cheap copy
+    data.viewer = viewerState_;
+    saveGraph(data, path);
     path_ = std::filesystem::absolute(path).lexically_normal().string();
     savedRevision_ = graph_.revision();
     emit fileStateChanged();
@@ -83,6 +91,11 @@ std::pair<std::string, std::string> Document::shownOutput() const {
     };
     if (std::string out = imageOutput(selected_); !out.empty()) return {selected_, out};
     const std::string v = viewed();
+    if (const Node* n = graph_.data().findNode(selected_); n && takesStrokes(n->type->id)) {
+        // Strokes are painted on the render the node feeds, whatever is viewed.
+        const StrokeCanvas c = strokeCanvasOf(graph_.data(), selected_, v);
+        if (!c.render.empty()) return {c.render, imageOutput(c.render)};
+    }
     if (std::string out = imageOutput(v); !out.empty()) return {v, out};
     return {};
 }

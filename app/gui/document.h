@@ -9,6 +9,7 @@
 
 #include "nodes/graph.h"
 #include "nodes/undo_history.h"
+#include "nodes/viewer_state.h"
 
 namespace envy::gui {
 
@@ -54,9 +55,15 @@ public:
     std::string viewed() const;
     void setViewed(const std::string& id);
 
-    /// The node and Image output the viewer shows: the selected node's first Image output,
-    /// else the viewed node's; empty strings if neither has one.
+    /// The node and Image output the viewer shows: the selected node's first Image output;
+    /// for a selected node that takes strokes, the Render its strokes are painted on
+    /// (nodes::strokeCanvasOf); else the viewed node's; empty strings if none has one.
     std::pair<std::string, std::string> shownOutput() const;
+
+    /// The viewer's settings, saved with the graph (its `viewer` block) and read back by
+    /// open() when the file has one. Setting them does not mark the graph modified.
+    const nodes::ViewerState& viewerState() const { return viewerState_; }
+    void setViewerState(const nodes::ViewerState& s) { viewerState_ = s; }
 
 signals:
     /// Any mutation of the graph (after it is made).
@@ -69,6 +76,8 @@ signals:
     void framesChanged();
     void selectionChanged();
     void viewedChanged();
+    /// open() read a file with a `viewer` block into viewerState().
+    void viewerStateLoaded();
 
 private:
     void nodeAdded(const nodes::Graph&, const std::string&) override;
@@ -91,6 +100,7 @@ private:
     int frame_ = 1;
     std::string selected_;
     std::string viewed_;
+    nodes::ViewerState viewerState_;
 };
 
 }  // namespace envy::gui

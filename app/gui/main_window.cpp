@@ -25,6 +25,8 @@
 #include "app/gui/param_panel.h"
 #include "app/gui/unsaved_prompt.h"
 #include "app/gui/viewer.h"
+#include "app/gui/viewer_bar.h"
+#include "nodes/stroke_edit.h"
 
 namespace envy::gui {
 
@@ -33,14 +35,6 @@ using namespace envy::nodes;
 namespace {
 
 QString qs(const std::string& s) { return QString::fromStdString(s); }
-
-/// The two stroke groups a drag on the viewer paints for a node of \p typeId (left, right
-/// button), or empty names if the node takes no strokes from the viewer.
-std::array<QString, 2> strokeGroupsOf(const std::string& typeId) {
-    if (typeId == "envy.Select") return {"in", "out"};
-    if (typeId == "envy.TranslateHighlight") return {"reference", "target"};
-    return {};
-}
 
 }  // namespace
 
@@ -90,6 +84,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(params_, &ParamPanel::message, this, [this](const QString& m) { status(m); });
     connect(viewer_, &Viewer::strokePainted, this,
             [this](const QString& g, const QVector<QPointF>& pts, double r) { addStroke(g, pts, r); });
+    connect(viewer_, &Viewer::strokeEraseRequested, this, [this](QPointF at, double tol) { eraseStrokeAt(at, tol); });
+    connect(viewerBar_, &ViewerBar::message, this, [this](const QString& m) { status(m); });
+    connect(viewerBar_, &ViewerBar::displayChanged, this, [this] { updatePreview(); });
 
     updateTitle();
     updateFrameRange();
@@ -169,7 +166,7 @@ void MainWindow::buildToolBars() {
     strokes->addAction("Clear strokes", this, [this] { clearStrokes(); });
     strokes->addAction("View", this, [this] { viewSelected(); })->setToolTip("show the selected node's image when nothing with an image is selected (V)");
 
-    buildDisplayBar();
+    viewerBar_ = new ViewerBar(*this, *doc_, *preview_, *viewer_, *graphView_, *radius_);
 
     QToolBar* time = new QToolBar("Frames");
     time->setObjectName("frames");
@@ -183,64 +180,9 @@ void MainWindow::buildToolBars() {
     connect(frameBox_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int f) { doc_->setFrame(f); });
 }
 
-void MainWindow::buildDisplayBar() {
-    // The viewer's colour management (docs/color-management.md): what a compositor's viewer
-    // offers over the OCIO config — an exposure in stops and the display and view.
-    QToolBar* bar = addToolBar("Display");
-    bar->setObjectName("display");
-    bar->addWidget(new QLabel(" Exposure "));
-    exposure_ = new QDoubleSpinBox;
-    exposure_->setRange(-20, 20);
-    exposure_->setSingleStep(0.25);
-    exposure_->setDecimals(2);
-    exposure_->setSuffix(" stops");
-    exposure_->setKeyboardTracking(false);
-    exposure_->setToolTip("the image is multiplied by 2^exposure before the display transform");
-    bar->addWidget(exposure_);
-    bar->addWidget(new QLabel(" Display "));
-    display_ = new QComboBox;
-    for (const std::string& d : preview_->displays()) display_->addItem(qs(d));
-    display_->setCurrentText(qs(preview_->display()));
-    bar->addWidget(display_);
-    bar->addWidget(new QLabel(" View "));
-    view_ = new QComboBox;
-    bar->addWidget(view_);
-    fillViews();
-    connect(exposure_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double) { applyDisplay(); });
-    connect(display_, qOverload<int>(&QComboBox::activated), this, [this](int) {
-        fillViews();
-        applyDisplay();
-    });
-    connect(view_, qOverload<int>(&QComboBox::activated), this, [this](int) { applyDisplay(); });
-}
-
-void MainWindow::fillViews() {
-    const QSignalBlocker block(view_);
-    const QString keep = view_->currentText();
-    view_->clear();
-    for (const std::string& v : preview_->views(display_->currentText().toStdString())) view_->addItem(qs(v));
-    // The chosen view if this display has it, else the display's default (the first).
-    if (view_->findText(keep) >= 0) view_->setCurrentText(keep);
-    else if (view_->findText(qs(preview_->view())) >= 0 && display_->currentText() == qs(preview_->display()))
-        view_->setCurrentText(qs(preview_->view()));
-}
-
-void MainWindow::applyDisplay() {
-    DisplaySettings s = preview_->displaySettings();
-    s.exposure = float(exposure_->value());
-    s.display = display_->currentText().toStdString();
-    s.view = view_->currentText().toStdString();
-    if (const QString why = preview_->setDisplay(s); !why.isEmpty()) {
-        status(why);  // the old settings stay; the controls show them again
-        const DisplaySettings& old = preview_->displaySettings();
-        const QSignalBlocker b1(exposure_), b2(display_);
-        exposure_->setValue(old.exposure);
-        display_->setCurrentText(qs(preview_->display()));
-        fillViews();
-        return;
-    }
-    updatePreview();  // the evaluator has the image cached: only the display changes
-}
+QDoubleSpinBox& MainWindow::viewerExposure() { return viewerBar_->exposure(); }
+QComboBox& MainWindow::viewerDisplay() { return viewerBar_->display(); }
+QComboBox& MainWindow::viewerView() { return viewerBar_->view(); }
 
 void MainWindow::updateFrameRange() {
     const FrameRange r = doc_->graph().data().frames;
@@ -265,10 +207,14 @@ void MainWindow::scheduleUpdate() {
 
 void MainWindow::updatePreview() {
     const auto [node, output] = doc_->shownOutput();
+    viewerBar_->refreshCompare();
     if (node.empty()) {
         preview_->cancel();
         viewer_->setImage({});
-        viewer_->setError("Nothing to view: select a node with an Image output (Render), or press V on one.");
+        const Node* n = doc_->graph().data().findNode(doc_->selected());
+        viewer_->setError(n && takesStrokes(n->type->id)
+                              ? qs(strokeCanvasOf(doc_->graph().data(), n->id, doc_->viewed()).error)
+                              : "Nothing to view: select a node with an Image output (Render), or press V on one.");
         scene_->setFailedNode("");
         shownRevision_ = doc_->graph().revision();  // what the viewer says is this revision's
         return;
@@ -278,14 +224,18 @@ void MainWindow::updatePreview() {
 
 void MainWindow::updateStrokeOverlay() {
     const Node* n = doc_->graph().data().findNode(doc_->selected());
-    const auto groups = n ? strokeGroupsOf(n->type->id) : std::array<QString, 2>{};
-    if (groups[0].isEmpty()) return viewer_->clearStrokeGroups();
+    // Painting only where the strokes land: on the render the node feeds (Document::shownOutput).
+    if (!n || !takesStrokes(n->type->id) || strokeCanvasOf(doc_->graph().data(), n->id, doc_->viewed()).render.empty())
+        return viewer_->clearStrokeGroups();
+    const auto groups = strokeGroupsOf(n->type->id);
     const int i = n->type->paramIndex("strokes");
     const ParamValue v = sampleParam(n->type->params[size_t(i)], n->params[size_t(i)], doc_->frame());
-    viewer_->setStrokeGroups(groups, std::get<JsonBlob>(v).json());
+    viewer_->setStrokeGroups({qs(groups[0]), qs(groups[1])}, std::get<JsonBlob>(v).json());
 }
 
 void MainWindow::onPreview(const PreviewUpdate& u) {
+    // A result that was on its way when the viewer moved to another node (or to none) is stale.
+    if (u.node.toStdString() != doc_->shownOutput().first) return;
     lastEvalMs_ = u.milliseconds;
     shownRevision_ = u.revision;
     evalLabel_->setText(QString("%1: %2 ms").arg(u.node).arg(u.milliseconds, 0, 'f', 1));
@@ -304,12 +254,30 @@ void MainWindow::addStroke(const QString& group, const QVector<QPointF>& points,
     const Node* n = doc_->graph().data().findNode(doc_->selected());
     if (!n || n->type->paramIndex("strokes") < 0 || points.isEmpty()) return;
     const int i = n->type->paramIndex("strokes");
-    nlohmann::json j = std::get<JsonBlob>(sampleParam(n->type->params[size_t(i)], n->params[size_t(i)], doc_->frame())).json();
-    nlohmann::json pts = nlohmann::json::array();
-    for (const QPointF& p : points) pts.push_back({p.x(), p.y()});
-    j[group.toStdString()].push_back({{"points", pts}, {"radius", radius}});
+    const nlohmann::json j = std::get<JsonBlob>(sampleParam(n->type->params[size_t(i)], n->params[size_t(i)], doc_->frame())).json();
+    std::vector<Vec2> pts;
+    for (const QPointF& p : points) pts.emplace_back(float(p.x()), float(p.y()));
+    const QString id = qs(n->id);  // n goes when the parameter is set (nodes are copied on write)
     if (params_->node() != n->id) params_->showNode(n->id);
-    if (params_->apply("strokes", JsonBlob(j))) status(QString("%1: added an '%2' stroke").arg(qs(n->id), group));
+    if (params_->apply("strokes", JsonBlob(withStroke(j, group.toStdString(), pts, radius))))
+        status(QString("%1: added an '%2' stroke").arg(id, group));
+}
+
+bool MainWindow::eraseStrokeAt(QPointF at, double tolerance) {
+    const Node* n = doc_->graph().data().findNode(doc_->selected());
+    if (!n || !takesStrokes(n->type->id)) return false;
+    const int i = n->type->paramIndex("strokes");
+    const nlohmann::json j = std::get<JsonBlob>(sampleParam(n->type->params[size_t(i)], n->params[size_t(i)], doc_->frame())).json();
+    const auto hit = strokeUnder(j, strokeGroupsOf(n->type->id), Vec2(float(at.x()), float(at.y())), float(tolerance));
+    if (!hit) {
+        status(QString("%1: no stroke under the cursor to erase").arg(qs(n->id)));
+        return false;
+    }
+    const QString id = qs(n->id);
+    if (params_->node() != n->id) params_->showNode(n->id);
+    if (!params_->apply("strokes", JsonBlob(withoutStroke(j, *hit)))) return false;
+    status(QString("%1: erased '%2' stroke %3").arg(id, qs(hit->group)).arg(hit->index + 1));
+    return true;
 }
 
 void MainWindow::clearStrokes() {

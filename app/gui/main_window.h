@@ -26,6 +26,7 @@ class GraphScene;
 class GraphView;
 class ParamPanel;
 class Viewer;
+class ViewerBar;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -45,10 +46,12 @@ public:
     Viewer& viewer() { return *viewer_; }
     Preview& preview() { return *preview_; }
     QDoubleSpinBox& brushRadius() { return *radius_; }
-    /// The viewer's colour controls: exposure in stops, OCIO display and view.
-    QDoubleSpinBox& viewerExposure() { return *exposure_; }
-    QComboBox& viewerDisplay() { return *display_; }
-    QComboBox& viewerView() { return *view_; }
+    /// The viewer's controls (app/gui/viewer_bar.h): channels, exposure, gamma, OCIO display,
+    /// view and look, wipe, slots.
+    ViewerBar& viewerBar() { return *viewerBar_; }
+    QDoubleSpinBox& viewerExposure();
+    QComboBox& viewerDisplay();
+    QComboBox& viewerView();
     /// The last error shown in a message box or over the viewer ("" if none yet).
     const QString& lastError() const { return lastError_; }
     /// Milliseconds of the last evaluation shown (−1 before the first).
@@ -56,8 +59,12 @@ public:
     /// The Graph revision the viewer's image or error was evaluated at (0 before the first).
     uint64_t shownRevision() const { return shownRevision_; }
 
-    /// Appends a stroke to the selected Select (or TranslateHighlight) node's strokes.
+    /// Appends a stroke to the selected stroke node's strokes (Select, TranslateHighlight,
+    /// TranslateShadow).
     void addStroke(const QString& group, const QVector<QPointF>& points, double radius);
+    /// Erases the selected node's stroke under image point \p at (within \p tolerance image
+    /// pixels beyond its radius), one undo step; false (and a message) if none is there.
+    bool eraseStrokeAt(QPointF at, double tolerance);
     /// Empties the selected node's strokes.
     void clearStrokes();
     /// Makes the selected node the viewed one (V).
@@ -100,11 +107,6 @@ private:
     void installAppShortcuts();
     void buildMenus();
     void buildToolBars();
-    void buildDisplayBar();
-    /// Fills the view box with the views of the chosen display.
-    void fillViews();
-    /// Applies the display controls to the viewer and shows the current image through them.
-    void applyDisplay();
     void updateTitle();
     void updateFrameRange();
     void scheduleUpdate();
@@ -136,9 +138,7 @@ private:
     QDoubleSpinBox* radius_;
     QAction* undo_;
     QAction* redo_;
-    QDoubleSpinBox* exposure_;
-    QComboBox* display_;
-    QComboBox* view_;
+    ViewerBar* viewerBar_;
     QLabel* evalLabel_;
     QTimer updateTimer_;
     QString lastError_;

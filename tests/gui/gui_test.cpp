@@ -354,7 +354,9 @@ TEST_F(GuiTest, SaveWritesAFileThatLoadsBackEqual) {
     EXPECT_FALSE(w_->isWindowModified());
     EXPECT_TRUE(w_->windowTitle().startsWith("saved.envy"));
     const GraphData back = loadGraph(out.toStdString());
-    EXPECT_EQ(graphToText(back, dir_.string()), graphToText(graph().data(), dir_.string()));
+    GraphData expected = graph().data();
+    expected.viewer = w_->document().viewerState();  // the viewer's settings are saved with it
+    EXPECT_EQ(graphToText(back, dir_.string()), graphToText(expected, dir_.string()));
     EXPECT_EQ(std::get<double>(back.findNode("sel")->param("eps_scale").constant()), 3.0);
     EXPECT_EQ(back.findNode("render")->position, glm::dvec2(410, 120));
 }
@@ -399,6 +401,9 @@ TEST_F(GuiTest, TheViewerShowsTheSelectedImageElseTheViewedNode) {
     EXPECT_EQ(d.shownOutput().first, "r2");
     w_->viewSelected();
     d.select("sel");
+    // A stroke node shows the render it feeds (its strokes are painted there), not r2.
+    EXPECT_EQ(d.shownOutput().first, "render");
+    d.select("");
     EXPECT_EQ(d.shownOutput().first, "r2");
     EXPECT_TRUE(waitForImage()) << w_->viewer().error().toStdString();
 }
