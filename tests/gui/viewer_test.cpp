@@ -9,6 +9,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QStatusBar>
 #include <QThread>
@@ -32,8 +33,21 @@
 #include "nodes/stroke_edit.h"
 #include "tests/nodes/tiny_scene.h"
 
+// QtGui's own entry for key shortcuts, the one QTest::keyClick uses: true if a shortcut took
+// the key (then the widget does not see it).
+Q_GUI_EXPORT bool qt_sendShortcutOverrideEvent(QObject* o, ulong timestamp, int k, Qt::KeyboardModifiers mods,
+                                               const QString& text, bool autorep, ushort count);
+
 namespace envy::gui {
 namespace {
+
+/// Types key \p k (with \p text) into \p w as the keyboard does: shortcuts first.
+void typeKey(QWidget* w, int k, const QString& text, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+    if (qt_sendShortcutOverrideEvent(w, 0, k, mods, text, false, 1)) return;
+    QKeyEvent press(QEvent::KeyPress, k, mods, text), release(QEvent::KeyRelease, k, mods, text);
+    QApplication::sendEvent(w, &press);
+    QApplication::sendEvent(w, &release);
+}
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -267,6 +281,40 @@ TEST_F(ViewerTest, DigitsAssignSlotsInTheGraphAndRecallThemElsewhere) {
     // A removed node leaves its slots.
     graph().removeNode("fg");
     EXPECT_EQ(w_->viewerBar().inputSlots().at(2), "");
+}
+
+TEST_F(ViewerTest, TheViewerKeysActAsShortcutsButTextFieldsKeepTheirCharacters) {
+    QApplication::setActiveWindow(w_.get());
+    Viewer& v = viewer();
+    v.setFocus();
+    ASSERT_TRUE(waitFor([&] { return QApplication::focusWidget() == &v; }, 2000));
+    v.zoomAbout({50, 50}, 3.0);
+    typeKey(&v, Qt::Key_F, "f");
+    EXPECT_TRUE(v.fitted());
+    typeKey(&v, Qt::Key_1, "1", Qt::KeypadModifier);
+    EXPECT_EQ(v.transform().scale(), 1.0);
+    typeKey(&v, Qt::Key_R, "r");
+    EXPECT_EQ(w_->preview().displaySettings().channels, DisplayChannels::Red);
+    typeKey(&v, Qt::Key_R, "r");
+    EXPECT_EQ(w_->preview().displaySettings().channels, DisplayChannels::RGB);
+    const double r = w_->brushRadius().value();
+    typeKey(&v, Qt::Key_BracketRight, "]");
+    EXPECT_DOUBLE_EQ(w_->brushRadius().value(), std::round(r * 1.25 * 100) / 100);
+    // A digit in the node graph assigns the selected node to the slot.
+    w_->document().select("fg");
+    graphView().setFocus();
+    ASSERT_TRUE(waitFor([&] { return QApplication::focusWidget() == &graphView(); }, 2000));
+    typeKey(&graphView(), Qt::Key_4, "4");
+    EXPECT_EQ(w_->viewerBar().inputSlots().at(4), "fg");
+    // Typed into the exposure box, "4" and "r" are text, not slot 4 or the red channel.
+    QDoubleSpinBox& exposure = w_->viewerBar().exposure();
+    exposure.setFocus();
+    ASSERT_TRUE(waitFor([&] { return exposure.hasFocus(); }, 2000));
+    exposure.selectAll();
+    w_->document().select("render");
+    typeKey(&exposure, Qt::Key_4, "4");
+    EXPECT_EQ(w_->document().selected(), "render");  // slot 4 (fg) was not recalled
+    EXPECT_TRUE(exposure.text().startsWith("4")) << exposure.text().toStdString();
 }
 
 TEST_F(ViewerTest, TheWipeDrawsALeftOfTheLineAndBRightOfItAndTheLineDrags) {

@@ -11,7 +11,9 @@ namespace {
 using nlohmann::json;
 
 std::string graphWithViewer(const std::string& viewer) {
-    return "{\n  \"format\": \"envylight-graph\",\n  \"version\": 1,\n  \"nodes\": [],\n  \"viewer\": " + viewer + "\n}\n";
+    // The current graph version, so the errors are located (an upgraded file's are not).
+    return "{\n  \"format\": \"envylight-graph\",\n  \"version\": " + std::to_string(kGraphVersion) +
+           ",\n  \"nodes\": [],\n  \"viewer\": " + viewer + "\n}\n";
 }
 
 /// Every message of loading \p text, one per line ("" if it loads).
@@ -44,7 +46,8 @@ TEST(ViewerState, TheBlockRoundTripsThroughSaveAndLoad) {
 }
 
 TEST(ViewerState, FilesWithoutTheBlockLoadAndSaveWithoutIt) {
-    const std::string text = "{\"format\": \"envylight-graph\", \"version\": 1, \"nodes\": []}";
+    const std::string text =
+        "{\"format\": \"envylight-graph\", \"version\": " + std::to_string(kGraphVersion) + ", \"nodes\": []}";
     const GraphData g = parseGraph(text, "g.envy", "/tmp");
     EXPECT_FALSE(g.viewer);
     EXPECT_EQ(graphToText(g, "/tmp").find("viewer"), std::string::npos);
