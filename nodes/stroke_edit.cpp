@@ -70,7 +70,7 @@ StrokeCanvas strokeCanvasOf(const GraphData& g, std::string_view node, std::stri
     const Node* n = g.findNode(node);
     const std::string who = nodeWhere(node);
     if (!n) return {"", who + ": no such node"};
-    if (!takesStrokes(n->type->id)) return {"", who + ": a " + n->type->id + " takes no strokes"};
+    if (!takesStrokes(n->type->id)) return {"", who + ": " + n->type->id + " takes no strokes"};
     const Endpoint* scene = g.sourceOf({std::string(node), "scene"});
     if (!scene) return {"", who + ": connect its scene input: strokes are painted on that scene's render"};
     std::vector<std::string> renders;

@@ -282,7 +282,7 @@ bool MainWindow::eraseStrokeAt(QPointF at, double tolerance) {
 
 void MainWindow::clearStrokes() {
     const Node* n = doc_->graph().data().findNode(doc_->selected());
-    if (!n || n->type->paramIndex("strokes") < 0) return status("Clear strokes: select a node with strokes (Select) first");
+    if (!n || n->type->paramIndex("strokes") < 0) return status("Clear strokes: select a node with strokes (Select, TranslateHighlight, TranslateShadow) first");
     if (params_->node() != n->id) params_->showNode(n->id);
     params_->apply("strokes", JsonBlob());
 }

@@ -92,7 +92,7 @@ TEST(StrokeEdit, StrokesArePaintedOnTheRenderOfTheirSceneDownstream) {
     EXPECT_EQ(strokeCanvasOf(g.data(), "sel").error,
               "node 'sel': no Render node downstream renders its scene ('scene'), so there is no image to paint its "
               "strokes on: add a Render fed by it");
-    EXPECT_EQ(strokeCanvasOf(g.data(), "merge").error, "node 'merge': a envy.Merge takes no strokes");
+    EXPECT_EQ(strokeCanvasOf(g.data(), "merge").error, "node 'merge': envy.Merge takes no strokes");
 }
 
 }  // namespace
