@@ -94,6 +94,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+    delete viewerBar_;  // its wipe session runs on preview_'s evaluator: it stops first
+    viewerBar_ = nullptr;
     preview_->cancel();
     // Views go before the document they observe.
     delete graphView_;
