@@ -184,6 +184,11 @@ TEST_F(ViewerTest, AStrokePaintedAtZoomTwoLandsOnTheImagePixelUnderTheCursorAndI
     const QPoint at(40 + 25, 30 + 18);
     EXPECT_NE(with.pixel(at), without.pixel(at));
     EXPECT_EQ(with.pixel(3, 3), without.pixel(3, 3));  // outside the image, no stroke
+
+    // The stroke was one undo step.
+    QApplication::processEvents();
+    w_->undo();
+    EXPECT_EQ(strokesOf("sel")["in"].size(), before);
 }
 
 TEST_F(ViewerTest, CtrlClickErasesTheStrokeUnderTheCursorAsOneUndoStep) {
