@@ -2,6 +2,12 @@
 
 namespace envy::nodes {
 
+std::shared_ptr<const void> SharedResources::findErased(uint64_t key, std::type_index type) const {
+    std::lock_guard lock(mu_);
+    const auto it = slots_.find(std::make_pair(key, type));
+    return it == slots_.end() ? nullptr : it->second.value.lock();
+}
+
 std::shared_ptr<const void> SharedResources::acquireErased(uint64_t key, std::type_index type,
                                                            const std::function<std::shared_ptr<const void>()>& make) const {
     const auto k = std::make_pair(key, type);

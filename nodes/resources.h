@@ -34,12 +34,20 @@ public:
         return std::static_pointer_cast<const T>(p);
     }
 
+    /// Thread-safe. The live resource of type T for \p key, or null if none is made (also
+    /// while one is being made: this never waits and never makes).
+    template <class T>
+    std::shared_ptr<const T> find(uint64_t key) const {
+        return std::static_pointer_cast<const T>(findErased(key, std::type_index(typeid(T))));
+    }
+
     /// Live (still referenced) resources.
     size_t liveCount() const;
     /// How many times a resource was made (for tests and statistics).
     size_t makeCount() const;
 
 private:
+    std::shared_ptr<const void> findErased(uint64_t key, std::type_index type) const;
     std::shared_ptr<const void> acquireErased(uint64_t key, std::type_index type,
                                               const std::function<std::shared_ptr<const void>()>& make) const;
     struct Slot {

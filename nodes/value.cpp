@@ -65,6 +65,12 @@ std::shared_ptr<const LayersValue> LayersValue::holding(std::vector<std::shared_
     return out;
 }
 
+std::shared_ptr<const LayersValue> LayersValue::withTranslationMarks(const TranslationMarks& marks) const {
+    auto out = std::make_shared<LayersValue>(*this);
+    out->marks_ = marks;
+    return out;
+}
+
 Layers LayersValue::toLayers() const { return Layers{foreground(), background(), context_}; }
 
 namespace {

@@ -7,6 +7,7 @@
 /// connected and a consumer can downcast safely.
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -70,6 +71,16 @@ private:
     std::shared_ptr<const LinearMap> map_;
 };
 
+/// What a translation node found (§3.2), drawn by the map view: ω_r → ω_t and, for
+/// shadows, the direction from the reference stroke's points to the pivot.
+struct TranslationMarks {
+    Vec3 reference{0};        ///< ω_r
+    Vec3 target{0};           ///< ω_t
+    Vec3 applied{0};          ///< where ω_r went at the node's "amount" (ω_t at 1)
+    bool hasPivot = false;    ///< shadows only
+    Vec3 pivotDirection{0};   ///< unit: from the mean reference point towards the pivot
+};
+
 /// A split of an environment map into foreground and background layers (§3.1: L = Lf + Lb),
 /// with what the selection that made it knew (its strokes and averaged transports, which
 /// Contrast reads) and its mask (which FillIn reads). Layers are shared, so an edit that
@@ -112,12 +123,17 @@ public:
     /// that made them memoized in the evaluator's weak store (a Select's averaged stroke
     /// transports, which the next selection with the same strokes reuses).
     std::shared_ptr<const LayersValue> holding(std::vector<std::shared_ptr<const StrokeTransport>> held) const;
+    /// These layers with what the translation that made them found. Only the node that
+    /// translated sets it: withLayer() (every edit downstream) drops it.
+    std::shared_ptr<const LayersValue> withTranslationMarks(const TranslationMarks& marks) const;
+    const std::optional<TranslationMarks>& translationMarks() const { return marks_; }
 
 private:
     std::shared_ptr<const LinearMap> fg_, bg_;
     std::shared_ptr<const SelectionContext> context_;
     std::shared_ptr<const CubeMap> mask_;
     std::vector<std::shared_ptr<const StrokeTransport>> held_;
+    std::optional<TranslationMarks> marks_;
 };
 
 /// Which part of the lighting an image shows (the paper's previews of Lf, Lb and L).

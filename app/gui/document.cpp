@@ -84,6 +84,8 @@ std::pair<std::string, std::string> Document::shownOutput() const {
     if (std::string out = imageOutput(selected_); !out.empty()) return {selected_, out};
     const std::string v = viewed();
     if (std::string out = imageOutput(v); !out.empty()) return {v, out};
+    // With map views every output is viewable (an EnvMap, Layers): its first output.
+    if (const Node* n = graph_.data().findNode(v); n && !n->type->outputs.empty()) return {v, n->type->outputs.front().name};
     return {};
 }
 

@@ -54,8 +54,9 @@ public:
     std::string viewed() const;
     void setViewed(const std::string& id);
 
-    /// The node and Image output the viewer shows: the selected node's first Image output,
-    /// else the viewed node's; empty strings if neither has one.
+    /// The node and output the viewer shows: the selected node's first Image output, else
+    /// the viewed node's first Image output, else its first output (a map view of an EnvMap
+    /// or Layers); empty strings if no node is viewed.
     std::pair<std::string, std::string> shownOutput() const;
 
 signals:

@@ -22,7 +22,9 @@
 
 #include "app/gui/document.h"
 #include "app/gui/graph_view.h"
+#include "app/gui/map_view_bar.h"
 #include "app/gui/param_panel.h"
+#include "app/gui/split_viewer.h"
 #include "app/gui/unsaved_prompt.h"
 #include "app/gui/viewer.h"
 
@@ -51,13 +53,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     graphView_ = new GraphView(scene_);
     params_ = new ParamPanel(*doc_);
     viewer_ = new Viewer;
+    mapBar_ = new MapViewBar(this);
+    split_ = new SplitViewer(*viewer_, *preview_, *mapBar_);  // the render beside its map (docs/gui.md)
 
     buildPanes();  // window_layout.cpp
 
     evalLabel_ = new QLabel;
+    statusBar()->addWidget(split_->readout(), 1);
     statusBar()->addPermanentWidget(evalLabel_);
     buildMenus();
     buildToolBars();
+    addToolBar(mapBar_);
 
     updateTimer_.setSingleShot(true);
     updateTimer_.setInterval(0);
@@ -97,6 +103,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+    split_->shutdown();  // the map's worker uses the Preview's evaluator
     preview_->cancel();
     // Views go before the document they observe.
     delete graphView_;
@@ -269,11 +276,13 @@ void MainWindow::updatePreview() {
         preview_->cancel();
         viewer_->setImage({});
         viewer_->setError("Nothing to view: select a node with an Image output (Render), or press V on one.");
+        split_->clear("Nothing to view");
         scene_->setFailedNode("");
         shownRevision_ = doc_->graph().revision();  // what the viewer says is this revision's
         return;
     }
-    preview_->request(doc_->graph(), node, output, doc_->frame());
+    // A selected stroke node is painted on a render of its own scene (nodes/view_plan.h).
+    split_->request(doc_->graph(), node, output, doc_->selected(), doc_->frame());
 }
 
 void MainWindow::updateStrokeOverlay() {

@@ -24,7 +24,9 @@ namespace envy::gui {
 class Document;
 class GraphScene;
 class GraphView;
+class MapViewBar;
 class ParamPanel;
+class SplitViewer;
 class Viewer;
 
 class MainWindow : public QMainWindow {
@@ -43,6 +45,9 @@ public:
     GraphScene& graphScene() { return *scene_; }
     ParamPanel& paramPanel() { return *params_; }
     Viewer& viewer() { return *viewer_; }
+    /// The render and map view side by side, and the map view's tool bar.
+    SplitViewer& splitViewer() { return *split_; }
+    MapViewBar& mapViewBar() { return *mapBar_; }
     Preview& preview() { return *preview_; }
     QDoubleSpinBox& brushRadius() { return *radius_; }
     /// The viewer's colour controls: exposure in stops, OCIO display and view.
@@ -127,6 +132,8 @@ private:
     GraphView* graphView_;
     ParamPanel* params_;
     Viewer* viewer_;
+    MapViewBar* mapBar_;
+    SplitViewer* split_;  ///< holds viewer_ and the map view
     QSplitter* mainSplit_ = nullptr;
     QSplitter* leftSplit_ = nullptr;
     QScrollArea* paramScroll_ = nullptr;

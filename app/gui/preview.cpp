@@ -34,6 +34,11 @@ void Preview::request(const Graph& graph, const std::string& node, const std::st
     session_->request({graph.snapshot(), graph.revision(), node, output, frame});
 }
 
+void Preview::request(std::shared_ptr<const GraphData> graph, uint64_t revision, const std::string& node,
+                      const std::string& output, int frame) {
+    session_->request({std::move(graph), revision, node, output, frame});
+}
+
 void Preview::cancel() { session_->cancel(); }
 
 void Preview::onResult(const PreviewResult& r) {
@@ -53,6 +58,7 @@ void Preview::onResult(const PreviewResult& r) {
     } else {
         try {
             u.image = toDisplayImage(img->image(), *display);
+            u.value = r.value;
         } catch (const std::exception& e) {
             u.error = QString::fromStdString(std::string("display transform: ") + e.what());
         }

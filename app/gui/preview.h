@@ -24,6 +24,7 @@ struct PreviewUpdate {
     int frame = 1;
     QString node;
     QImage image;       ///< display-encoded; null on failure
+    nodes::ValuePtr value;  ///< the evaluated Image (linear pixels, for readouts); null on failure
     QString error;      ///< "" on success
     QString errorNode;  ///< the node that failed ("" when unknown or on success)
     double milliseconds = 0;
@@ -38,6 +39,9 @@ public:
 
     /// Evaluates output \p output of \p node of \p graph's current content at \p frame.
     void request(const nodes::Graph& graph, const std::string& node, const std::string& output, int frame);
+    /// The same for a snapshot made elsewhere (a nodes::ViewPlan's) tagged with \p revision.
+    void request(std::shared_ptr<const nodes::GraphData> graph, uint64_t revision, const std::string& node,
+                 const std::string& output, int frame);
     /// Drops what is pending or running.
     void cancel();
     bool busy() const { return session_->busy(); }
@@ -51,6 +55,8 @@ public:
     /// The current config's displays and the views of \p display (empty without a config).
     std::vector<std::string> displays() const;
     std::vector<std::string> views(const std::string& display) const;
+    /// The display transform in use (null without a config); thread-safe.
+    std::shared_ptr<const DisplayTransform> currentDisplay() const;
     /// The resolved display and view names ("" without a config).
     std::string display() const;
     std::string view() const;
@@ -62,8 +68,6 @@ signals:
 private:
     void onResult(const nodes::PreviewResult& r);  // worker thread
     void deliver(const PreviewUpdate& u);          // GUI thread
-
-    std::shared_ptr<const DisplayTransform> currentDisplay() const;
 
     nodes::Evaluator evaluator_;
     mutable std::mutex displayMutex_;  // display_ is read on the worker, replaced on the GUI thread

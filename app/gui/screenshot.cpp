@@ -10,11 +10,14 @@
 
 #include "app/gui/document.h"
 #include "app/gui/main_window.h"
+#include "app/gui/split_viewer.h"
 #include "app/gui/viewer.h"
 
 namespace envy::gui {
 
-bool MainWindow::evaluationSettled() const { return shownRevision_ == doc_->graph().revision() && !preview_->busy(); }
+bool MainWindow::evaluationSettled() const {
+    return shownRevision_ == doc_->graph().revision() && !preview_->busy() && !split_->mapPreview().busy();
+}
 
 QString applyStartArgs(MainWindow& w, const nodes::GuiArgs& a) {
     if (a.width > 0) w.resize(a.width, a.height);

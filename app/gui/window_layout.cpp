@@ -60,7 +60,7 @@ QSize defaultWindowSize() {
 void MainWindow::buildPanes() {
     leftSplit_ = new QSplitter(Qt::Vertical);
     leftSplit_->setObjectName("viewer-graph");
-    leftSplit_->addWidget(viewer_);
+    leftSplit_->addWidget(split_);  // the viewer and the map view side by side
     leftSplit_->addWidget(graphView_);
     viewer_->setMinimumSize(PaneMinimums::kViewerWidth, PaneMinimums::kViewerHeight);
     graphView_->setMinimumHeight(PaneMinimums::kGraphHeight);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/envmap/map_projection.h"
 #include "core/util/error.h"
 
 namespace envy {
@@ -128,13 +129,8 @@ ImageRgb hemispheres(const CubeMap& src, int size) {
             const bool top = x < size;
             const float u = (float(x % size) + 0.5f) / float(size) * 2 - 1;
             const float v = (float(y) + 0.5f) / float(size) * 2 - 1;
-            const float r = std::sqrt(u * u + v * v);
-            if (r > 1) continue;
-            // Angular projection: distance from the disc centre is the angle from the pole.
-            const float theta = r * kPi * 0.5f;
-            const float sr = r > 0 ? std::sin(theta) / r : 0.0f;
-            // Top seen from above: +X right, −Z up. Bottom seen from below: +X right, +Z up.
-            const Vec3 d = top ? Vec3(u * sr, std::cos(theta), v * sr) : Vec3(u * sr, -std::cos(theta), -v * sr);
+            if (u * u + v * v > 1) continue;
+            const Vec3 d = hemisphereDirection(u, v, top);  // core/envmap/map_projection.h
             out.at(x, y) = src.sampleBilinear(d);
         }
     });

@@ -40,6 +40,10 @@ std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, E
     });
 }
 
+std::shared_ptr<const TransportSource> sceneTransportIfOpen(const SceneValue& scene) {
+    return scene.resources().find<TransportSource>(kTransportSlot);
+}
+
 std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene) {
     auto holder = scene.resources().acquire<TracerHolder>(
         kTracerSlot, [&] { return std::make_shared<const TracerHolder>(scene.scenePtr()); });

@@ -23,6 +23,9 @@ LayerTarget layerParam(const EvalContext& ctx);
 /// The exact transport of \p scene (core/transport's disk cache), opened — or precomputed,
 /// reporting progress to \p ctx — on first use and shared by every node that reads the scene.
 std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx);
+/// The scene's transport if a node has opened or precomputed it already, else null (never
+/// starts the precompute: for queries outside an evaluation, nodes/pixel_query.h).
+std::shared_ptr<const TransportSource> sceneTransportIfOpen(const SceneValue& scene);
 /// The scene's ray tracer, built once.
 std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene);
 /// t̄ of \p pixels (core/edit/stroke_transport.h) at \p editFaceRes, memoized in the
