@@ -102,7 +102,7 @@ void paintDelta(const MapLayout& layout, const CubeMap& delta, std::vector<uint8
         const float signedValue = c.g - c.r;  // deltaView: green holds Δ > 0, red −Δ
         if (signedValue == 0) continue;
         const float a = std::sqrt(std::min(1.0f, std::abs(signedValue) / largest));
-        const uint8_t alpha = uint8_t(std::lround(40 + 200 * a));
+        const uint8_t alpha = uint8_t(std::lround(16 + 214 * a));  // faint where Δ is small, the map shows through
         if (signedValue > 0) put(rgba, i, 40, 230, 60, alpha);
         else put(rgba, i, 240, 50, 50, alpha);
     }

@@ -63,6 +63,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(evalLabel_);
     buildMenus();
     buildToolBars();
+    addToolBarBreak();
     addToolBar(mapBar_);
 
     updateTimer_.setSingleShot(true);

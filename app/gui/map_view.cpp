@@ -109,7 +109,11 @@ void MapViewWidget::paintEvent(QPaintEvent*) {
             p.drawEllipse(c, 6, 6);
             p.setPen(QPen(markerColor(m.kind), 2));
             p.drawEllipse(c, 6, 6);
-            p.drawText(c + QPointF(8, -8), QString::fromStdString(m.label));
+            const QString label = QString::fromStdString(m.label);
+            p.setPen(Qt::black);  // a shadow, so the label reads on a bright sky too
+            p.drawText(c + QPointF(9, -7), label);
+            p.setPen(markerColor(m.kind));
+            p.drawText(c + QPointF(8, -8), label);
         }
         // The texels lighting the hovered render pixel: circles growing with their share.
         for (const auto& [dir, share] : highlight_) {

@@ -81,6 +81,7 @@ void SplitViewer::request(const Graph& graph, const std::string& node, const std
         viewer_.setError(QString::fromStdString(plan_.renderNote));
     } else {
         preview_.request(plan_.graph, graph.revision(), plan_.renderNode, "image", frame);
+        if (!plan_.renderNote.empty()) readout_->setText(QString::fromStdString(plan_.renderNote));
     }
     requestMap();
 }
@@ -104,8 +105,7 @@ void SplitViewer::requestMap() {
         return;
     }
     MapViewSettings s = bar_.settings();
-    // The map at twice the light's detail at most, and no larger than a pane needs.
-    s.size = 256;
+    s.size = 256;  // 512×256: finer than the edit maps (128² per face) and cheap to redraw
     mapPreview_->request(plan_.graph, plan_.mapNode, plan_.mapOutput, plan_.deltaNode, frame_, s);
 }
 
@@ -116,7 +116,11 @@ void SplitViewer::onMap(const MapPreviewUpdate& u) {
     }
     map_->setError("");
     map_->setView(u.image, u.view);
-    if (u.view && !u.view->note.empty()) readout_->setText(QString::fromStdString(u.view->note));
+    // The overlays' note replaces the last one (and only that: not a hover readout).
+    const QString note = u.view ? QString::fromStdString(u.view->note) : QString();
+    if (!note.isEmpty()) readout_->setText(note);
+    else if (!lastNote_.isEmpty() && readout_->text() == lastNote_) readout_->clear();
+    lastNote_ = note;
 }
 
 bool SplitViewer::eventFilter(QObject* watched, QEvent* e) {

@@ -71,6 +71,7 @@ private:
     int frame_ = 1;
     nodes::ValuePtr shownRender_;  ///< the Image value on the viewer (linear pixels)
     QString shownRenderNode_;
+    QString lastNote_;  ///< the map overlays' last note on the readout
     // What the last request asked for, to re-plan when the bar changes.
     const nodes::Graph* graph_ = nullptr;
     std::string node_, output_, strokeNode_;

@@ -16,18 +16,18 @@ LatLongMap::LatLongMap(ImageRgb image) : image_(std::move(image)) {
 
 LatLongMap::LatLongMap(int width, int height, Rgb fill) : LatLongMap(ImageRgb(width, height, fill)) {}
 
-Vec3 LatLongMap::direction(float px, float py) const {
+Vec3 LatLongMap::direction(float px, float py, int width, int height) {
     // Imf::LatLongMap::direction with cell-centred pixels.
-    const float lat = -kPi * (py / float(height()) - 0.5f);
-    const float lon = -2.0f * kPi * (px / float(width()) - 0.5f);
+    const float lat = -kPi * (py / float(height) - 0.5f);
+    const float lon = -2.0f * kPi * (px / float(width) - 0.5f);
     return Vec3(std::sin(lon) * std::cos(lat), std::sin(lat), std::cos(lon) * std::cos(lat));
 }
 
-Vec2 LatLongMap::pixelPosition(const Vec3& d) const {
+Vec2 LatLongMap::pixelPosition(const Vec3& d, int width, int height) {
     const float r = std::sqrt(d.x * d.x + d.z * d.z);
     const float lat = std::atan2(d.y, r);
     const float lon = (d.x == 0 && d.z == 0) ? 0.0f : std::atan2(d.x, d.z);
-    return Vec2((lon / (-2.0f * kPi) + 0.5f) * float(width()), (lat / -kPi + 0.5f) * float(height()));
+    return Vec2((lon / (-2.0f * kPi) + 0.5f) * float(width), (lat / -kPi + 0.5f) * float(height));
 }
 
 double LatLongMap::rowSolidAngle(int y) const {

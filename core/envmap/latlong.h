@@ -25,9 +25,12 @@ public:
     const Rgb& at(int x, int y) const { return image_.at(x, y); }
 
     /// Unit direction of image-plane point (px, py) in pixel units (centre = x + ½).
-    Vec3 direction(float px, float py) const;
+    Vec3 direction(float px, float py) const { return direction(px, py, width(), height()); }
     /// Image-plane point (pixel units) of a direction.
-    Vec2 pixelPosition(const Vec3& dir) const;
+    Vec2 pixelPosition(const Vec3& dir) const { return pixelPosition(dir, width(), height()); }
+    /// The same for a \p width × \p height map that need not exist (a view's layout).
+    static Vec3 direction(float px, float py, int width, int height);
+    static Vec2 pixelPosition(const Vec3& dir, int width, int height);
     /// Exact solid angle of any pixel in row y.
     double rowSolidAngle(int y) const;
 

@@ -27,7 +27,7 @@ Vec3 hemisphereDirection(float u, float v, bool top) {
 
 std::optional<Vec3> MapLayout::direction(Vec2 p) const {
     if (!(p.x >= 0 && p.y >= 0 && p.x <= float(width()) && p.y <= float(height()))) return std::nullopt;
-    if (projection == MapProjection::LatLong) return LatLongMap(width(), height()).direction(p.x, p.y);
+    if (projection == MapProjection::LatLong) return LatLongMap::direction(p.x, p.y, width(), height());
     const bool top = p.x < float(size);
     const float u = (top ? p.x : p.x - float(size)) / float(size) * 2 - 1;
     const float v = p.y / float(size) * 2 - 1;
@@ -39,7 +39,7 @@ std::optional<Vec2> MapLayout::position(const Vec3& d) const {
     const float len = glm::length(d);
     if (!(len > 0)) return std::nullopt;
     const Vec3 n = d / len;
-    if (projection == MapProjection::LatLong) return LatLongMap(width(), height()).pixelPosition(n);
+    if (projection == MapProjection::LatLong) return LatLongMap::pixelPosition(n, width(), height());
     // Inverse of hemisphereDirection(): θ from the pole, then the (u, v) direction.
     const bool top = n.y >= 0;
     const float theta = std::acos(std::clamp(top ? n.y : -n.y, -1.0f, 1.0f));

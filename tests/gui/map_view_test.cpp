@@ -203,7 +203,8 @@ TEST_F(MapViewGui, DeltaAndTheOverlaysToggle) {
     ASSERT_TRUE(waitForBoth());
     EXPECT_EQ(overlayPixels(240, 50) + overlayPixels(40, 230), 0u);  // Δ is off by default
     bar().deltaAction().setChecked(true);
-    ASSERT_TRUE(waitFor([&] { return overlayPixels(240, 50) > 0; }));  // −Δ at the sun: a shadow's light
+    ASSERT_TRUE(waitFor([&] { return overlayPixels(240, 50) > 0; }))  // −Δ at the sun: a shadow's light
+        << overlayPixels(40, 230) << " green; " << map().error().toStdString() << w_->splitViewer().readout()->text().toStdString();
     shot("delta");
     bar().outlineAction().setChecked(false);
     bar().deltaAction().setChecked(false);
