@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
+
+#include <tbb/parallel_for.h>
 
 #include "core/util/error.h"
 
@@ -37,16 +40,36 @@ std::shared_ptr<const CubeMap> viewedMap(const ValuePtr& v, ImageLayer layer, co
 
 namespace {
 
-/// For each pixel, the map texel at its centre (or −1 where the image shows no direction).
-std::vector<int64_t> texelOfPixels(const MapLayout& layout, const CubeMap& map) {
+/// For each pixel, the texel of a map of \p faceRes at its centre (or −1 where the image
+/// shows no direction). The same for every map of that resolution (mask, Δ), and for every
+/// redraw while the user edits: the last table is kept.
+std::shared_ptr<const std::vector<int64_t>> texelOfPixels(const MapLayout& layout, int faceRes) {
+    static std::mutex mu;
+    static MapLayout lastLayout{MapProjection::LatLong, 0};
+    static int lastRes = 0;
+    static std::shared_ptr<const std::vector<int64_t>> last;
+    {
+        std::lock_guard lock(mu);
+        if (last && lastRes == faceRes && lastLayout.size == layout.size && lastLayout.projection == layout.projection)
+            return last;
+    }
     const int w = layout.width(), h = layout.height();
-    std::vector<int64_t> out(size_t(w) * size_t(h), -1);
-    for (int y = 0; y < h; ++y)
+    const CubeMap probe(faceRes);  // texelIndexOf needs only the resolution
+    auto out = std::make_shared<std::vector<int64_t>>(size_t(w) * size_t(h), -1);
+    tbb::parallel_for(0, h, [&](int y) {
         for (int x = 0; x < w; ++x)
             if (auto d = layout.direction(Vec2(float(x) + 0.5f, float(y) + 0.5f)))
-                out[size_t(y) * size_t(w) + size_t(x)] = int64_t(map.texelIndexOf(*d));
+                (*out)[size_t(y) * size_t(w) + size_t(x)] = int64_t(probe.texelIndexOf(*d));
+    });
+    std::lock_guard lock(mu);
+    lastLayout = layout;
+    lastRes = faceRes;
+    last = out;
     return out;
 }
+
+std::vector<uint8_t> outlineOf(const MapLayout& layout, const CubeMap& mask, const std::vector<int64_t>& texel);
+void paintDeltaOf(const MapLayout& layout, const CubeMap& delta, const std::vector<int64_t>& texel, std::vector<uint8_t>& rgba);
 
 void put(std::vector<uint8_t>& rgba, size_t pixel, uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
     uint8_t* p = &rgba[pixel * 4];
@@ -68,8 +91,17 @@ MapMarker marker(const MapLayout& layout, MapMarker::Kind kind, const Vec3& dir,
 }  // namespace
 
 std::vector<uint8_t> maskOutline(const MapLayout& layout, const CubeMap& mask) {
+    return outlineOf(layout, mask, *texelOfPixels(layout, mask.faceRes()));
+}
+
+void paintDelta(const MapLayout& layout, const CubeMap& delta, std::vector<uint8_t>& rgba) {
+    paintDeltaOf(layout, delta, *texelOfPixels(layout, delta.faceRes()), rgba);
+}
+
+namespace {
+
+std::vector<uint8_t> outlineOf(const MapLayout& layout, const CubeMap& mask, const std::vector<int64_t>& texel) {
     const int w = layout.width(), h = layout.height();
-    const std::vector<int64_t> texel = texelOfPixels(layout, mask);
     // -1: no direction; 0: outside the mask; 1: inside.
     std::vector<int8_t> inside(texel.size(), -1);
     for (size_t i = 0; i < texel.size(); ++i)
@@ -91,8 +123,7 @@ std::vector<uint8_t> maskOutline(const MapLayout& layout, const CubeMap& mask) {
     return out;
 }
 
-void paintDelta(const MapLayout& layout, const CubeMap& delta, std::vector<uint8_t>& rgba) {
-    const std::vector<int64_t> texel = texelOfPixels(layout, delta);
+void paintDeltaOf(const MapLayout& layout, const CubeMap& delta, const std::vector<int64_t>& texel, std::vector<uint8_t>& rgba) {
     float largest = 0;
     for (const Rgb& c : delta.texels()) largest = std::max({largest, std::abs(c.g), std::abs(c.r)});
     if (!(largest > 0)) return;
@@ -107,6 +138,8 @@ void paintDelta(const MapLayout& layout, const CubeMap& delta, std::vector<uint8
         else put(rgba, i, 240, 50, 50, alpha);
     }
 }
+
+}  // namespace
 
 std::vector<std::vector<Vec2>> greatCirclePath(const MapLayout& layout, const Vec3& a, const Vec3& b, int steps) {
     std::vector<std::vector<Vec2>> out;
@@ -142,13 +175,15 @@ MapView makeMapView(const MapViewInputs& in, const MapLayout& layout, const MapO
     v.overlay.assign(size_t(layout.width()) * size_t(layout.height()) * 4, 0);
     std::vector<std::string> notes;
     auto layers = valueAs<LayersValue>(in.value);
+    auto texelsFor = [&](int faceRes) { return texelOfPixels(layout, faceRes); };
     if (show.delta) {
-        if (in.delta) paintDelta(layout, *in.delta, v.overlay);
+        if (in.delta) paintDeltaOf(layout, *in.delta, *texelsFor(in.delta->faceRes()), v.overlay);
         else notes.push_back("no Select upstream: no Δ");
     }
     if (show.outline) {
         if (layers && layers->selectionMask()) {
-            const std::vector<uint8_t> edge = maskOutline(layout, *layers->selectionMask());
+            const CubeMap& mask = *layers->selectionMask();
+            const std::vector<uint8_t> edge = outlineOf(layout, mask, *texelsFor(mask.faceRes()));
             for (size_t i = 0; i < edge.size(); ++i)
                 if (edge[i]) put(v.overlay, i, 255, 220, 40, 255);
         } else {
