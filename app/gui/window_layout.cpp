@@ -11,6 +11,7 @@
 
 #include "app/gui/graph_view.h"
 #include "app/gui/main_window.h"
+#include "app/gui/split_viewer.h"
 #include "app/gui/param_panel.h"
 #include "app/gui/viewer.h"
 #include "nodes/gui_layout.h"
