@@ -63,7 +63,6 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(evalLabel_);
     buildMenus();
     buildToolBars();
-    addToolBarBreak();
     addToolBar(mapBar_);
 
     updateTimer_.setSingleShot(true);

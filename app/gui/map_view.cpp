@@ -27,7 +27,7 @@ QColor markerColor(nodes::MapMarker::Kind k) {
 }  // namespace
 
 MapViewWidget::MapViewWidget(QWidget* parent) : QWidget(parent) {
-    setMinimumSize(160, 80);
+    setMinimumSize(96, 64);  // small windows (a 640×480 screenshot) still fit
     setMouseTracking(true);
 }
 
