@@ -97,6 +97,8 @@ std::pair<std::string, std::string> Document::shownOutput() const {
         if (!c.render.empty()) return {c.render, imageOutput(c.render)};
     }
     if (std::string out = imageOutput(v); !out.empty()) return {v, out};
+    // With map views every output is viewable (an EnvMap, Layers): its first output.
+    if (const Node* n = graph_.data().findNode(v); n && !n->type->outputs.empty()) return {v, n->type->outputs.front().name};
     return {};
 }
 

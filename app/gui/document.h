@@ -55,9 +55,10 @@ public:
     std::string viewed() const;
     void setViewed(const std::string& id);
 
-    /// The node and Image output the viewer shows: the selected node's first Image output;
-    /// for a selected node that takes strokes, the Render its strokes are painted on
-    /// (nodes::strokeCanvasOf); else the viewed node's; empty strings if none has one.
+    /// The node and output the viewer shows: the selected node's first Image output; for a
+    /// selected node that takes strokes, the Render its strokes are painted on
+    /// (nodes::strokeCanvasOf); else the viewed node's first Image output, else its first
+    /// output (a map view of an EnvMap or Layers); empty strings if no node is viewed.
     std::pair<std::string, std::string> shownOutput() const;
 
     /// The viewer's settings, saved with the graph (its `viewer` block) and read back by

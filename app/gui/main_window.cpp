@@ -26,7 +26,9 @@
 #include "app/gui/progress_bar.h"
 #include "app/gui/render_dialog.h"
 #include "app/gui/graph_view.h"
+#include "app/gui/map_view_bar.h"
 #include "app/gui/param_panel.h"
+#include "app/gui/split_viewer.h"
 #include "app/gui/unsaved_prompt.h"
 #include "app/gui/viewer.h"
 #include "app/gui/viewer_bar.h"
@@ -49,10 +51,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     graphView_ = new GraphView(scene_);
     params_ = new ParamPanel(*doc_);
     viewer_ = new Viewer;
+    mapBar_ = new MapViewBar(this);
+    split_ = new SplitViewer(*viewer_, *preview_, *mapBar_);  // the render beside its map (docs/gui.md)
 
     buildPanes();  // window_layout.cpp
 
     evalLabel_ = new QLabel;
+    statusBar()->addWidget(split_->readout(), 1);
     statusBar()->addPermanentWidget(evalLabel_);
     buildMenus();
     buildToolBars();
@@ -65,6 +70,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         if (m->menu() && m->text() == "&Window") m->menu()->addAction(feedback_->messages()->toggleViewAction());
     connect(feedback_->messages(), &MessagesPanel::nodeActivated, this, [this](const QString& id) { doc_->select(id.toStdString()); });
     connect(feedback_, &EvalFeedback::resumeRequested, this, [this] { updatePreview(); });
+    addToolBar(mapBar_);
 
     updateTimer_.setSingleShot(true);
     updateTimer_.setInterval(0);
@@ -107,6 +113,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
 }
 
 MainWindow::~MainWindow() {
+    split_->shutdown();  // the map's worker uses the Preview's evaluator
     delete viewerBar_;  // its wipe session runs on preview_'s evaluator: it stops first
     viewerBar_ = nullptr;
     delete renderDialog_;  // cancels and joins a running render before the evaluator goes
@@ -239,12 +246,15 @@ void MainWindow::updatePreview() {
         viewer_->setError(n && takesStrokes(n->type->id)
                               ? qs(strokeCanvasOf(doc_->graph().data(), n->id, doc_->viewed()).error)
                               : "Nothing to view: select a node with an Image output (Render), or press V on one.");
+        split_->clear("Nothing to view");
         scene_->setFailedNode("");
         shownRevision_ = doc_->graph().revision();  // what the viewer says is this revision's
         return;
     }
-    preview_->request(doc_->graph(), node, output, doc_->frame());
-    feedback_->requested(doc_->graph().revision(), node, doc_->frame());
+    // A selected stroke node is painted on a render of its own scene (nodes/view_plan.h).
+    split_->request(doc_->graph(), node, output, doc_->selected(), doc_->frame());
+    if (split_->plan().renderNode.empty()) feedback_->idle();  // the split viewer says why there is no render
+    else feedback_->requested(doc_->graph().revision(), split_->plan().renderNode, doc_->frame());
 }
 
 void MainWindow::updateStrokeOverlay() {
@@ -260,7 +270,7 @@ void MainWindow::updateStrokeOverlay() {
 
 void MainWindow::onPreview(const PreviewUpdate& u) {
     // A result that was on its way when the viewer moved to another node (or to none) is stale.
-    if (u.node.toStdString() != doc_->shownOutput().first) return;
+    if (u.node.toStdString() != split_->plan().renderNode) return;
     feedback_->shown(u);
     lastEvalMs_ = u.milliseconds;
     shownRevision_ = u.revision;

@@ -25,8 +25,10 @@ class Document;
 class EvalFeedback;
 class GraphScene;
 class GraphView;
+class MapViewBar;
 class ParamPanel;
 class RenderDialog;
+class SplitViewer;
 class Viewer;
 class ViewerBar;
 
@@ -46,6 +48,9 @@ public:
     GraphScene& graphScene() { return *scene_; }
     ParamPanel& paramPanel() { return *params_; }
     Viewer& viewer() { return *viewer_; }
+    /// The render and map view side by side, and the map view's tool bar.
+    SplitViewer& splitViewer() { return *split_; }
+    MapViewBar& mapViewBar() { return *mapBar_; }
     Preview& preview() { return *preview_; }
     /// Progress bar, stale badge and Messages panel of the viewer's evaluation.
     EvalFeedback& feedback() { return *feedback_; }
@@ -135,6 +140,8 @@ private:
     GraphView* graphView_;
     ParamPanel* params_;
     Viewer* viewer_;
+    MapViewBar* mapBar_;
+    SplitViewer* split_;  ///< holds viewer_ and the map view
     QSplitter* mainSplit_ = nullptr;
     QSplitter* leftSplit_ = nullptr;
     QScrollArea* paramScroll_ = nullptr;

@@ -12,6 +12,7 @@
 
 #include "app/gui/graph_view.h"
 #include "app/gui/main_window.h"
+#include "app/gui/split_viewer.h"
 #include "app/gui/param_panel.h"
 #include "app/gui/viewer.h"
 #include "nodes/gui_layout.h"
@@ -61,7 +62,7 @@ QSize defaultWindowSize() {
 void MainWindow::buildPanes() {
     leftSplit_ = new QSplitter(Qt::Vertical);
     leftSplit_->setObjectName("viewer-graph");
-    leftSplit_->addWidget(viewer_);
+    leftSplit_->addWidget(split_);  // the viewer and the map view side by side
     leftSplit_->addWidget(graphView_);
     viewer_->setMinimumSize(PaneMinimums::kViewerWidth, PaneMinimums::kViewerHeight);
     graphView_->setMinimumHeight(PaneMinimums::kGraphHeight);

@@ -38,6 +38,9 @@ LayerTarget layerParam(const EvalContext& ctx);
 /// EvalContext::partialImage (core/transport/progressive_render.h).
 std::shared_ptr<const TransportSource> sceneTransport(const SceneValue& scene, EvalContext& ctx,
                                                       const CubeMap* previewLight = nullptr);
+/// The scene's transport if a node has opened or precomputed it already, else null (never
+/// starts the precompute: for queries outside an evaluation, nodes/pixel_query.h).
+std::shared_ptr<const TransportSource> sceneTransportIfOpen(const SceneValue& scene);
 /// The scene's ray tracer, built once.
 std::shared_ptr<const RayTracer> sceneTracer(const SceneValue& scene);
 /// t̄ of the pixels of stroke group \p group ("in", "reference", …) of \p strokes
