@@ -1,16 +1,24 @@
 #include "app/gui/graph_view.h"
 
+#include <QAction>
+#include <QClipboard>
 #include <QGraphicsSceneContextMenuEvent>
 #include <QGraphicsSceneMouseEvent>
+#include <QGuiApplication>
 #include <QKeyEvent>
 #include <QMenu>
 #include <QPainter>
+#include <QScrollBar>
 #include <QWheelEvent>
 
 #include <algorithm>
 #include <cmath>
 
 #include "app/gui/document.h"
+#include "app/gui/node_search_popup.h"
+#include "nodes/graph_clipboard.h"
+#include "nodes/graph_navigation.h"
+#include "nodes/node_search.h"
 
 namespace envy::gui {
 
@@ -32,6 +40,10 @@ QColor portColor(PortType t) {
 
 /// Reach of a port dot for the mouse, in scene units (larger than the dot: easier to hit).
 constexpr double kPortReach = 9;
+/// How far each paste (or duplicate) of the same nodes lands from the last, in scene units.
+constexpr double kPasteStep = 40;
+
+nodes::Box boxOf(const QRectF& r) { return {{r.left(), r.top()}, {r.right(), r.bottom()}}; }
 
 }  // namespace
 
@@ -149,12 +161,15 @@ EdgeItem::EdgeItem(Connection c) : c_(std::move(c)) {
     setToolTip(qs(c_.from.str() + " → " + c_.to.str()));
 }
 
-void EdgeItem::track(const NodeItem* from, const NodeItem* to) {
+void EdgeItem::track(const NodeItem* from, const NodeItem* to, const std::vector<const NodeItem*>& others) {
     if (!from || !to) return;
     const QPointF a = from->outputPos(c_.from.port), b = to->inputPos(c_.to.port);
-    const double dx = std::max(40.0, std::abs(b.x() - a.x()) * 0.5);
+    std::vector<nodes::Box> obstacles;
+    for (const NodeItem* n : others)
+        if (n != from && n != to) obstacles.push_back(boxOf(n->sceneBoundingRect().adjusted(-2, -2, 2, 2)));
     QPainterPath path(a);
-    path.cubicTo(a + QPointF(dx, 0), b - QPointF(dx, 0), b);
+    for (const Cubic& c : routeWire({a.x(), a.y()}, {b.x(), b.y()}, obstacles))
+        path.cubicTo(QPointF(c[1].x, c[1].y), QPointF(c[2].x, c[2].y), QPointF(c[3].x, c[3].y));
     setPath(path);
 }
 
@@ -173,6 +188,8 @@ GraphScene::GraphScene(Document& doc, QObject* parent) : QGraphicsScene(parent),
 }
 
 GraphScene::~GraphScene() { doc_.graph().removeObserver(this); }
+
+const NodeRegistry& GraphScene::registry() const { return doc_.graph().registry(); }
 
 NodeItem* GraphScene::nodeItem(const std::string& id) const {
     auto it = nodes_.find(id);
@@ -201,7 +218,9 @@ void GraphScene::addEdge(const Connection& c) {
     auto* e = new EdgeItem(c);
     addItem(e);
     edges_[c.to] = e;
-    e->track(nodeItem(c.from.node), nodeItem(c.to.node));
+    std::vector<const NodeItem*> others;
+    for (const auto& [id, n] : nodes_) others.push_back(n);
+    e->track(nodeItem(c.from.node), nodeItem(c.to.node), others);
 }
 
 void GraphScene::nodeAdded(const Graph& g, const std::string& id) {
@@ -209,6 +228,7 @@ void GraphScene::nodeAdded(const Graph& g, const std::string& id) {
     addItem(item);
     nodes_[id] = item;
     item->setViewed(id == doc_.viewed());
+    retrackAll();
 }
 
 void GraphScene::nodeRemoved(const Graph&, const std::string& id) {
@@ -217,6 +237,7 @@ void GraphScene::nodeRemoved(const Graph&, const std::string& id) {
         syncing_ = true;
         delete item;
         syncing_ = false;
+        retrackAll();
     }
     if (failed_ == id) failed_.clear();
 }
@@ -238,10 +259,15 @@ void GraphScene::connectionRemoved(const Graph&, const Connection& c) {
 
 void GraphScene::graphReset(const Graph&) { rebuild(); }
 
-void GraphScene::nodeItemMoved(const std::string& id) {
-    for (auto& [to, e] : edges_)
-        if (e->connection().from.node == id || e->connection().to.node == id)
-            e->track(nodeItem(e->connection().from.node), nodeItem(e->connection().to.node));
+void GraphScene::nodeItemMoved(const std::string&) {
+    // Any wire may have to go around the moved node, not only its own.
+    retrackAll();
+}
+
+void GraphScene::retrackAll() {
+    std::vector<const NodeItem*> others;
+    for (const auto& [id, n] : nodes_) others.push_back(n);
+    for (auto& [to, e] : edges_) e->track(nodeItem(e->connection().from.node), nodeItem(e->connection().to.node), others);
 }
 
 void GraphScene::setFailedNode(const std::string& id) {
@@ -278,14 +304,98 @@ std::string GraphScene::addNodeAt(const std::string& typeId, QPointF pos) {
     }
 }
 
-void GraphScene::removeSelected() {
-    const std::string id = doc_.selected();
-    if (id.empty()) return;
-    try {
-        doc_.graph().removeNode(id);
-    } catch (const std::exception& e) {
-        emit message(e.what());
+std::string GraphScene::addNodeAfterSelection(const std::string& typeId, QPointF pos) {
+    const std::string after = doc_.selected();
+    const NodeType* type = doc_.graph().registry().find(typeId);
+    const std::string id = addNodeAt(typeId, pos);
+    if (id.empty() || !type) return id;
+    if (auto c = connectionAfter(doc_.graph().data(), after, *type)) {
+        c->to.node = id;
+        connectPorts(c->from, c->to);
     }
+    return id;
+}
+
+void GraphScene::removeSelected() {
+    std::vector<std::string> ids = selectedIds();
+    if (ids.empty() && !doc_.selected().empty()) ids.push_back(doc_.selected());
+    for (const std::string& id : ids) try {
+            doc_.graph().removeNode(id);
+        } catch (const std::exception& e) {
+            emit message(e.what());
+        }
+}
+
+std::vector<std::string> GraphScene::selectedIds() const {
+    std::vector<std::string> ids;
+    for (QGraphicsItem* item : selectedItems())
+        if (auto* n = dynamic_cast<NodeItem*>(item)) ids.push_back(n->id());
+    std::sort(ids.begin(), ids.end());
+    return ids;
+}
+
+void GraphScene::selectOnly(const std::vector<std::string>& ids) {
+    syncing_ = true;
+    clearSelection();
+    for (const std::string& id : ids)
+        if (NodeItem* n = nodeItem(id)) n->setSelected(true);
+    syncing_ = false;
+    doc_.select(ids.empty() ? std::string() : ids.front());
+}
+
+bool GraphScene::copySelection() {
+    const std::vector<std::string> ids = selectedIds();
+    if (ids.empty()) {
+        emit message("nothing to copy: select nodes first");
+        return false;
+    }
+    const std::string text = copyFragment(doc_.graph().data(), ids);
+    QGuiApplication::clipboard()->setText(qs(text));
+    lastPasted_ = text;  // the first paste lands one step beside the originals
+    pasteCount_ = 0;
+    emit message(QString("copied %1 node%2").arg(ids.size()).arg(ids.size() == 1 ? "" : "s"));
+    return true;
+}
+
+bool GraphScene::cutSelection() {
+    if (!copySelection()) return false;
+    removeSelected();
+    pasteCount_ = -1;  // pasted back where they were
+    return true;
+}
+
+std::vector<std::string> GraphScene::paste() {
+    const std::string text = QGuiApplication::clipboard()->text().toStdString();
+    if (text.empty()) {
+        emit message("nothing to paste: the clipboard is empty");
+        return {};
+    }
+    if (text != lastPasted_) {
+        lastPasted_ = text;
+        pasteCount_ = -1;
+    }
+    try {
+        const double step = kPasteStep * (pasteCount_ + 1);
+        std::vector<std::string> ids = pasteFragment(doc_.graph(), text, {step, step});
+        ++pasteCount_;
+        selectOnly(ids);
+        emit message(QString("pasted %1 node%2").arg(ids.size()).arg(ids.size() == 1 ? "" : "s"));
+        return ids;
+    } catch (const std::exception& e) {
+        emit message(QString("cannot paste: the clipboard holds no graph fragment (%1)").arg(QString(e.what()).section('\n', 0, 0)));
+        return {};
+    }
+}
+
+std::vector<std::string> GraphScene::duplicateSelection() {
+    const std::vector<std::string> ids = selectedIds();
+    if (ids.empty()) {
+        emit message("nothing to duplicate: select nodes first");
+        return {};
+    }
+    std::vector<std::string> fresh = pasteFragment(doc_.graph(), copyFragment(doc_.graph().data(), ids), {kPasteStep, kPasteStep});
+    selectOnly(fresh);
+    return fresh;
 }
 
 NodeItem* GraphScene::nodeItemAt(QPointF p) const {
@@ -299,8 +409,11 @@ void GraphScene::syncSelectionToDocument() {
     std::string id;
     for (QGraphicsItem* item : selectedItems())
         if (auto* n = dynamic_cast<NodeItem*>(item)) {
-            id = n->id();
-            break;
+            if (n->id() == doc_.selected()) {  // keeps the current one while more are added
+                id = n->id();
+                break;
+            }
+            if (id.empty()) id = n->id();
         }
     syncing_ = true;
     doc_.select(id);
@@ -309,6 +422,8 @@ void GraphScene::syncSelectionToDocument() {
 
 void GraphScene::syncSelectionFromDocument() {
     if (syncing_) return;
+    // The Document knows one node; a multiple selection that holds it stays as it is.
+    if (NodeItem* item = nodeItem(doc_.selected()); item && item->isSelected()) return;
     syncing_ = true;
     clearSelection();
     if (NodeItem* item = nodeItem(doc_.selected())) item->setSelected(true);
@@ -402,15 +517,132 @@ void GraphScene::contextMenuEvent(QGraphicsSceneContextMenuEvent* e) {
 
 // ---- GraphView ----
 
-GraphView::GraphView(GraphScene* scene, QWidget* parent) : QGraphicsView(scene, parent) {
+GraphView::GraphView(GraphScene* scene, QWidget* parent) : QGraphicsView(scene, parent), scene_(scene) {
     setRenderHint(QPainter::Antialiasing);
     setDragMode(QGraphicsView::RubberBandDrag);
-    setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+    // An unbounded canvas, as in Nuke: navigation is zoom, pan and frame, not scroll bars.
+    setSceneRect(-1e5, -1e5, 2e5, 2e5);
+    setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    setTransformationAnchor(QGraphicsView::NoAnchor);
+    setViewportUpdateMode(QGraphicsView::FullViewportUpdate);  // routed wires span the view
+    setFocusPolicy(Qt::StrongFocus);
+
+    search_ = new NodeSearchPopup(scene->registry(), this);
+    connect(search_, &NodeSearchPopup::chosen, this, [this](const std::string& typeId) {
+        scene_->addNodeAfterSelection(typeId, searchAt_);
+    });
+
+    auto action = [this](const char* text, QList<QKeySequence> keys, auto slot) {
+        auto* a = new QAction(text, this);
+        a->setShortcuts(keys);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);  // only in the node editor
+        connect(a, &QAction::triggered, this, slot);
+        addAction(a);
+        editActions_.push_back(a);
+    };
+    action("&Copy nodes", {QKeySequence("Ctrl+C")}, [this] { scene_->copySelection(); });
+    action("Cu&t nodes", {QKeySequence("Ctrl+X")}, [this] { scene_->cutSelection(); });
+    action("&Paste nodes", {QKeySequence("Ctrl+V")}, [this] { scene_->paste(); });
+    action("D&uplicate nodes", {QKeySequence("Ctrl+D"), QKeySequence("Alt+D")}, [this] { scene_->duplicateSelection(); });
+    action("&Frame selected (or all)", {QKeySequence(Qt::Key_F)}, [this] { frameSelection(); });
+}
+
+void GraphView::zoomAbout(double z, QPoint anchor) {
+    const QPointF before = mapToScene(anchor);
+    setTransform(QTransform::fromScale(z, z));
+    // Scroll by where that point went: within half a pixel (scroll positions are whole).
+    const QPointF drift = viewportTransform().map(before) - QPointF(anchor);
+    horizontalScrollBar()->setValue(horizontalScrollBar()->value() + int(std::lround(drift.x())));
+    verticalScrollBar()->setValue(verticalScrollBar()->value() + int(std::lround(drift.y())));
+}
+
+void GraphView::frameItems(const QList<QGraphicsItem*>& items) {
+    std::vector<nodes::Box> boxes;
+    for (QGraphicsItem* item : items)
+        if (dynamic_cast<NodeItem*>(item)) boxes.push_back(boxOf(item->sceneBoundingRect()));
+    if (boxes.empty()) return;
+    const Framing f = frameBoxes(boxes, {double(viewport()->width()), double(viewport()->height())});
+    setTransform(QTransform::fromScale(f.zoom, f.zoom));
+    centerOn(f.center.x, f.center.y);
+}
+
+void GraphView::frameSelection() {
+    framePending_ = false;
+    const QList<QGraphicsItem*> sel = scene_->selectedItems();
+    frameItems(sel.isEmpty() ? scene_->items() : sel);
+}
+
+void GraphView::frameAll() { frameItems(scene_->items()); }
+
+void GraphView::frameAllSoon() {
+    framePending_ = true;
+    frameAll();
+}
+
+void GraphView::resizeEvent(QResizeEvent* e) {
+    QGraphicsView::resizeEvent(e);
+    if (framePending_) frameAll();
+}
+
+QPoint GraphView::cursorOrCenter() const {
+    const QPoint p = viewport()->mapFromGlobal(QCursor::pos());
+    return viewport()->rect().contains(p) ? p : viewport()->rect().center();
+}
+
+void GraphView::openSearch(QPoint at) {
+    searchAt_ = mapToScene(at);
+    search_->popUp(viewport()->mapTo(this, at));
+}
+
+bool GraphView::event(QEvent* e) {
+    // Tab would move the focus to the next widget: in the node editor it opens the search.
+    if (e->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(e)->key() == Qt::Key_Tab &&
+        static_cast<QKeyEvent*>(e)->modifiers() == Qt::NoModifier) {
+        openSearch(cursorOrCenter());
+        return true;
+    }
+    return QGraphicsView::event(e);
 }
 
 void GraphView::wheelEvent(QWheelEvent* e) {
-    const double f = std::pow(1.0015, e->angleDelta().y());
-    scale(f, f);
+    framePending_ = false;
+    zoomAbout(zoomAfterWheel(zoom(), e->angleDelta().y()), e->position().toPoint());
+    e->accept();
+}
+
+void GraphView::mousePressEvent(QMouseEvent* e) {
+    if (e->button() == Qt::MiddleButton) {
+        framePending_ = false;
+        panning_ = true;
+        panLast_ = e->pos();
+        viewport()->setCursor(Qt::ClosedHandCursor);
+        e->accept();
+        return;
+    }
+    QGraphicsView::mousePressEvent(e);
+}
+
+void GraphView::mouseMoveEvent(QMouseEvent* e) {
+    if (panning_) {
+        const QPoint d = e->pos() - panLast_;
+        panLast_ = e->pos();
+        horizontalScrollBar()->setValue(horizontalScrollBar()->value() - d.x());
+        verticalScrollBar()->setValue(verticalScrollBar()->value() - d.y());
+        e->accept();
+        return;
+    }
+    QGraphicsView::mouseMoveEvent(e);
+}
+
+void GraphView::mouseReleaseEvent(QMouseEvent* e) {
+    if (panning_ && e->button() == Qt::MiddleButton) {
+        panning_ = false;
+        viewport()->unsetCursor();
+        e->accept();
+        return;
+    }
+    QGraphicsView::mouseReleaseEvent(e);
 }
 
 }  // namespace envy::gui

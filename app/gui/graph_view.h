@@ -2,8 +2,10 @@
 /// \file The node editor: a QGraphicsScene that observes the Graph (one item per node at its
 /// position, port dots, one curve per connection) and turns gestures into Graph mutations —
 /// dragging a node (setPosition on release), dragging from an output port to an input port
-/// (connect), Delete (removeNode), the context menu's "Add node". The scene never changes
-/// itself in answer to a gesture: it mutates the Graph and follows what the observer says.
+/// (connect), Delete (removeNode), the context menu's "Add node", Tab's search, copy / cut /
+/// paste / duplicate (nodes/graph_clipboard.h). The scene never changes itself in answer to
+/// a gesture: it mutates the Graph and follows what the observer says. The view navigates
+/// (zoom about the cursor, middle-drag pan, F frames; nodes/graph_navigation.h).
 #include <QGraphicsPathItem>
 #include <QGraphicsScene>
 #include <QGraphicsView>
@@ -11,6 +13,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "nodes/graph.h"
 
@@ -18,6 +21,7 @@ namespace envy::gui {
 
 class Document;
 class EdgeItem;
+class NodeSearchPopup;
 
 /// One node: a box with its id and type, input ports on the left, outputs on the right.
 class NodeItem : public QGraphicsItem {
@@ -60,8 +64,9 @@ class EdgeItem : public QGraphicsPathItem {
 public:
     explicit EdgeItem(nodes::Connection c);
     const nodes::Connection& connection() const { return c_; }
-    /// Redraws between the two ports' current dots.
-    void track(const NodeItem* from, const NodeItem* to);
+    /// Redraws between the two ports' current dots, routed around \p others (the scene's
+    /// other nodes; nodes/graph_navigation.h routeWire).
+    void track(const NodeItem* from, const NodeItem* to, const std::vector<const NodeItem*>& others = {});
 
 private:
     nodes::Connection c_;
@@ -74,6 +79,7 @@ public:
     ~GraphScene() override;
 
     NodeItem* nodeItem(const std::string& id) const;
+    const nodes::NodeRegistry& registry() const;
     size_t nodeCount() const { return nodes_.size(); }
     size_t edgeCount() const { return edges_.size(); }
     const std::map<nodes::Endpoint, EdgeItem*>& edges() const { return edges_; }
@@ -88,8 +94,29 @@ public:
     bool connectPorts(const nodes::Endpoint& from, const nodes::Endpoint& to);
     /// Adds a node of \p typeId at \p pos and selects it; returns its id ("" if refused).
     std::string addNodeAt(const std::string& typeId, QPointF pos);
-    /// Removes the selected node (Delete).
+    /// Adds a node of \p typeId at \p pos, connected after the selected node when a port of
+    /// it fits (nodes/node_search.h connectionAfter); returns its id ("" if refused).
+    std::string addNodeAfterSelection(const std::string& typeId, QPointF pos);
+    /// Removes every selected node (Delete).
     void removeSelected();
+    /// The selected nodes' ids, sorted.
+    std::vector<std::string> selectedIds() const;
+    /// Selects exactly \p ids (the Document's selection becomes the first).
+    void selectOnly(const std::vector<std::string>& ids);
+
+    /// Ctrl+C: the selection as graph-file text (nodes/graph_clipboard.h) on the system
+    /// clipboard; false (and a message) when nothing is selected.
+    bool copySelection();
+    /// Ctrl+X: copy, then remove the selection (one undo step).
+    bool cutSelection();
+    /// Ctrl+V: adds the clipboard's fragment, moved by a step per paste of the same text so
+    /// repeated pastes do not stack, and selects it. A clipboard that is not a graph
+    /// fragment changes nothing and says why in message(). Returns the new ids.
+    std::vector<std::string> paste();
+    /// Ctrl+D / Alt+D: a copy of the selection beside it, without touching the clipboard.
+    std::vector<std::string> duplicateSelection();
+    /// Redraws every wire (after nodes moved: routes depend on all of them).
+    void retrackAll();
 
 signals:
     /// A refusal or a notice for the status bar.
@@ -120,18 +147,57 @@ private:
     std::map<nodes::Endpoint, EdgeItem*> edges_;  ///< by the input they feed
     std::string failed_;
     bool syncing_ = false;
+    std::string lastPasted_;  ///< the clipboard text pasted last, and how often in a row
+    int pasteCount_ = 0;
     // A connection being dragged out of an output port.
     nodes::Endpoint dragFrom_;
     QGraphicsPathItem* dragLine_ = nullptr;
 };
 
-/// The view: pans with the middle button or scroll bars, zooms with the wheel.
+/// The view: an unbounded canvas that zooms about the cursor (wheel), pans with the middle
+/// button, frames the selection or everything (F), opens the node search (Tab) and holds
+/// the editing shortcuts (Ctrl+C/X/V, Ctrl+D and Alt+D), which act only while the node
+/// editor has the focus, so text fields keep their own copy and paste.
 class GraphView : public QGraphicsView {
+    Q_OBJECT
 public:
     explicit GraphView(GraphScene* scene, QWidget* parent = nullptr);
 
+    GraphScene* graphScene() const { return scene_; }
+    /// The scale of the view (1: a scene unit is a pixel).
+    double zoom() const { return transform().m11(); }
+    /// Zooms to \p zoom keeping the scene point under viewport point \p anchor in place.
+    void zoomAbout(double zoom, QPoint anchor);
+    /// F: frames the selected nodes, or every node when none is selected.
+    void frameSelection();
+    void frameAll();
+    /// Frames everything now and again on the next resizes until the user navigates (a
+    /// file opened before the window has its final size is still framed).
+    void frameAllSoon();
+    /// Tab: the node search at viewport point \p at (the cursor, or the middle).
+    void openSearch(QPoint at);
+    NodeSearchPopup* searchPopup() const { return search_; }
+    /// Copy, Cut, Paste, Duplicate: for the Edit menu; they act where the editor has focus.
+    QList<QAction*> editActions() const { return editActions_; }
+
 protected:
+    bool event(QEvent* e) override;
     void wheelEvent(QWheelEvent* e) override;
+    void mousePressEvent(QMouseEvent* e) override;
+    void mouseMoveEvent(QMouseEvent* e) override;
+    void mouseReleaseEvent(QMouseEvent* e) override;
+    void resizeEvent(QResizeEvent* e) override;
+
+private:
+    void frameItems(const QList<QGraphicsItem*>& items);
+    QPoint cursorOrCenter() const;
+
+    GraphScene* scene_;
+    NodeSearchPopup* search_ = nullptr;
+    QList<QAction*> editActions_;
+    bool panning_ = false, framePending_ = false;
+    QPoint panLast_;
+    QPointF searchAt_;  ///< where the node chosen in the search goes (the cursor at Tab)
 };
 
 }  // namespace envy::gui

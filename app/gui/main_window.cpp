@@ -146,6 +146,9 @@ void MainWindow::buildMenus() {
         redo_->setEnabled(true);
     });
 
+    edit->addSeparator();
+    edit->addActions(graphView_->editActions());  // node copy/paste: only in the node editor
+
     QMenu* node = menuBar()->addMenu("&Node");
     node->addAction("&View selected", this, [this] { viewSelected(); }, QKeySequence(Qt::Key_V));
     // Delete and Backspace act only in the node graph, so they never remove a node while
@@ -362,6 +365,7 @@ void MainWindow::showError(const QString& title, const QString& text) {
 bool MainWindow::openFile(const QString& path) {
     try {
         doc_->open(path.toStdString());
+        graphView_->frameAllSoon();
         status(QString("Opened %1").arg(path));
         return true;
     } catch (const std::exception& e) {
