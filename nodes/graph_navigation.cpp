@@ -51,7 +51,7 @@ Cubic straight(glm::dvec2 a, glm::dvec2 b) { return {a, a + (b - a) / 3.0, a + 2
 
 }  // namespace
 
-std::vector<Cubic> routeWire(glm::dvec2 from, glm::dvec2 to, const std::vector<Box>& obstacles) {
+std::vector<Cubic> routeWire(glm::dvec2 from, glm::dvec2 to, const std::vector<Box>& obstacles, double spread) {
     std::vector<Cubic> plain{sCurve(from, to)};
     if (!wireCrosses(plain, obstacles)) return plain;
     // The nodes between the two ends; a lane runs just above or below all of them.
@@ -64,7 +64,7 @@ std::vector<Cubic> routeWire(glm::dvec2 from, glm::dvec2 to, const std::vector<B
             bottom = std::max(bottom, b.max.y);
         }
     const double mid = (from.y + to.y) / 2;
-    std::vector<double> lanes{top - kGap, bottom + kGap};
+    std::vector<double> lanes{top - kGap - spread, bottom + kGap + spread};
     std::sort(lanes.begin(), lanes.end(), [&](double a, double b) { return std::abs(a - mid) < std::abs(b - mid); });
     for (double lane : lanes) {
         const glm::dvec2 p1(from.x + kBend, lane), p2(to.x - kBend, lane);

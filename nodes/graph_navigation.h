@@ -35,10 +35,11 @@ double zoomAfterWheel(double zoom, int angleDelta);
 /// next starts. It leaves the output \p from and enters the input \p to horizontally (left
 /// to right, as ports face); a wire whose straight curve would cross one of \p obstacles (the
 /// other nodes' boxes) runs in a lane above or below them instead (whichever is nearer),
-/// so it never passes behind a node or through its ports. Falls back to the single curve
-/// when no lane is free.
+/// so it never passes behind a node or through its ports. \p spread moves the lane that
+/// much further out, so wires from different outputs run in lanes of their own instead of
+/// on top of each other. Falls back to the single curve when no lane is free.
 using Cubic = std::array<glm::dvec2, 4>;
-std::vector<Cubic> routeWire(glm::dvec2 from, glm::dvec2 to, const std::vector<Box>& obstacles);
+std::vector<Cubic> routeWire(glm::dvec2 from, glm::dvec2 to, const std::vector<Box>& obstacles, double spread = 0);
 
 /// The point of \p c at parameter \p t in [0, 1].
 glm::dvec2 pointOn(const Cubic& c, double t);

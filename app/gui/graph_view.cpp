@@ -42,6 +42,8 @@ QColor portColor(PortType t) {
 constexpr double kPortReach = 9;
 /// How far each paste (or duplicate) of the same nodes lands from the last, in scene units.
 constexpr double kPasteStep = 40;
+/// Between the lanes of wires from different outputs, in scene units.
+constexpr double kLaneSpacing = 5;
 
 nodes::Box boxOf(const QRectF& r) { return {{r.left(), r.top()}, {r.right(), r.bottom()}}; }
 
@@ -161,14 +163,14 @@ EdgeItem::EdgeItem(Connection c) : c_(std::move(c)) {
     setToolTip(qs(c_.from.str() + " → " + c_.to.str()));
 }
 
-void EdgeItem::track(const NodeItem* from, const NodeItem* to, const std::vector<const NodeItem*>& others) {
+void EdgeItem::track(const NodeItem* from, const NodeItem* to, const std::vector<const NodeItem*>& others, double spread) {
     if (!from || !to) return;
     const QPointF a = from->outputPos(c_.from.port), b = to->inputPos(c_.to.port);
     std::vector<nodes::Box> obstacles;
     for (const NodeItem* n : others)
         if (n != from && n != to) obstacles.push_back(boxOf(n->sceneBoundingRect().adjusted(-2, -2, 2, 2)));
     QPainterPath path(a);
-    for (const Cubic& c : routeWire({a.x(), a.y()}, {b.x(), b.y()}, obstacles))
+    for (const Cubic& c : routeWire({a.x(), a.y()}, {b.x(), b.y()}, obstacles, spread))
         path.cubicTo(QPointF(c[1].x, c[1].y), QPointF(c[2].x, c[2].y), QPointF(c[3].x, c[3].y));
     setPath(path);
 }
@@ -218,9 +220,7 @@ void GraphScene::addEdge(const Connection& c) {
     auto* e = new EdgeItem(c);
     addItem(e);
     edges_[c.to] = e;
-    std::vector<const NodeItem*> others;
-    for (const auto& [id, n] : nodes_) others.push_back(n);
-    e->track(nodeItem(c.from.node), nodeItem(c.to.node), others);
+    retrackAll();
 }
 
 void GraphScene::nodeAdded(const Graph& g, const std::string& id) {
@@ -267,7 +267,13 @@ void GraphScene::nodeItemMoved(const std::string&) {
 void GraphScene::retrackAll() {
     std::vector<const NodeItem*> others;
     for (const auto& [id, n] : nodes_) others.push_back(n);
-    for (auto& [to, e] : edges_) e->track(nodeItem(e->connection().from.node), nodeItem(e->connection().to.node), others);
+    // Each output's wires share a lane offset of their own (a bus per output, as in Nuke),
+    // so wires from different outputs never run on top of each other.
+    std::map<Endpoint, int> lane;
+    for (auto& [to, e] : edges_) lane.emplace(e->connection().from, int(lane.size()));
+    for (auto& [to, e] : edges_)
+        e->track(nodeItem(e->connection().from.node), nodeItem(e->connection().to.node), others,
+                 kLaneSpacing * (lane[e->connection().from] % 8));
 }
 
 void GraphScene::setFailedNode(const std::string& id) {
@@ -612,8 +618,8 @@ void GraphView::wheelEvent(QWheelEvent* e) {
 }
 
 void GraphView::mousePressEvent(QMouseEvent* e) {
+    framePending_ = false;  // the user works in the view: a resize no longer re-frames it
     if (e->button() == Qt::MiddleButton) {
-        framePending_ = false;
         panning_ = true;
         panLast_ = e->pos();
         viewport()->setCursor(Qt::ClosedHandCursor);

@@ -66,7 +66,7 @@ public:
     const nodes::Connection& connection() const { return c_; }
     /// Redraws between the two ports' current dots, routed around \p others (the scene's
     /// other nodes; nodes/graph_navigation.h routeWire).
-    void track(const NodeItem* from, const NodeItem* to, const std::vector<const NodeItem*>& others = {});
+    void track(const NodeItem* from, const NodeItem* to, const std::vector<const NodeItem*>& others = {}, double spread = 0);
 
 private:
     nodes::Connection c_;

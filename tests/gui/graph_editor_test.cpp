@@ -20,6 +20,7 @@
 #include "app/gui/graph_view.h"
 #include "app/gui/main_window.h"
 #include "app/gui/node_search_popup.h"
+#include "app/gui/param_panel.h"
 #include "nodes/graph_file.h"
 
 namespace envy::gui {
@@ -256,6 +257,24 @@ TEST_F(GraphEditorTest, CtrlDAndAltDDuplicateWithoutTouchingTheClipboard) {
     ASSERT_TRUE(graph().data().findNode("sel2"));
     EXPECT_EQ(graph().data().sourceOf({"sel2", "envmap"})->str(), "env2.envmap");
     EXPECT_EQ(QApplication::clipboard()->text(), "kept");
+}
+
+TEST_F(GraphEditorTest, CtrlCAndCtrlVInATextFieldStayTheFields) {
+    scene().selectOnly({"env"});
+    QApplication::processEvents();
+    auto* field = qobject_cast<QLineEdit*>(w_->paramPanel().editor("file"));
+    ASSERT_TRUE(field);
+    field->setFocus(Qt::MouseFocusReason);
+    ASSERT_TRUE(waitUntil([&] { return field->hasFocus(); }));
+    field->setText("sky.exr");
+    field->selectAll();
+    const uint64_t rev = graph().revision();
+    QTest::keyClick(field, Qt::Key_C, Qt::ControlModifier);
+    EXPECT_EQ(QApplication::clipboard()->text(), "sky.exr");  // the field's text, not the node
+    QTest::keyClick(field, Qt::Key_V, Qt::ControlModifier);
+    QApplication::processEvents();
+    EXPECT_EQ(graph().revision(), rev);  // no node pasted
+    EXPECT_EQ(graph().data().nodes.size(), 10u);
 }
 
 TEST_F(GraphEditorTest, PastingTextThatIsNoGraphFragmentChangesNothingAndSaysSo) {

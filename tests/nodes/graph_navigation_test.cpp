@@ -70,6 +70,15 @@ TEST(GraphNavigation, AWireAlongARowGoesAroundTheNodesBetween) {
     EXPECT_GT(w.size(), 1u);
 }
 
+TEST(GraphNavigation, SpreadWiresRunInLanesOfTheirOwn) {
+    const std::vector<Box> between{{{175, -5}, {335, 77}}};
+    const std::vector<Cubic> a = routeWire({150, 50}, {360, 50}, between, 0), b = routeWire({150, 50}, {360, 50}, between, 6);
+    ASSERT_EQ(a.size(), 3u);
+    ASSERT_EQ(b.size(), 3u);
+    EXPECT_FALSE(wireCrosses(b, between));
+    EXPECT_NEAR(std::abs(a[1][0].y - b[1][0].y), 6, 1e-9);  // the straight parts lie 6 apart
+}
+
 TEST(GraphNavigation, AWireWithNothingInTheWayIsOneCurve) {
     const glm::dvec2 from(150, 50), to(400, 200);
     const std::vector<Cubic> w = routeWire(from, to, {{{0, 300}, {150, 372}}});
