@@ -9,6 +9,10 @@
 
 namespace envy::gui {
 
+namespace {
+constexpr int kHeight = 260;
+}
+
 NodeSearchPopup::NodeSearchPopup(const nodes::NodeRegistry& reg, QWidget* parent)
     : QFrame(parent), reg_(reg), field_(new QLineEdit), list_(new QListWidget) {
     setFrameShape(QFrame::StyledPanel);
@@ -21,7 +25,7 @@ NodeSearchPopup::NodeSearchPopup(const nodes::NodeRegistry& reg, QWidget* parent
     layout->addWidget(field_);
     layout->addWidget(list_);
     list_->setFocusPolicy(Qt::NoFocus);  // the field keeps the keys; Up/Down move the list
-    resize(280, 260);
+    resize(280, kHeight);
     field_->installEventFilter(this);
     connect(field_, &QLineEdit::textChanged, this, [this] { refill(); });
     connect(list_, &QListWidget::itemDoubleClicked, this, [this] { choose(); });
@@ -32,8 +36,10 @@ void NodeSearchPopup::popUp(QPoint at) {
     field_->clear();
     refill();
     // Inside the parent even when the cursor is near its right or bottom edge.
-    if (QWidget* p = parentWidget())
+    if (QWidget* p = parentWidget()) {
+        resize(width(), std::min(kHeight, p->height()));  // all of it inside a short editor
         at = QPoint(std::clamp(at.x(), 0, std::max(0, p->width() - width())), std::clamp(at.y(), 0, std::max(0, p->height() - height())));
+    }
     move(at);
     show();
     raise();
