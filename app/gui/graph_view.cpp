@@ -211,6 +211,7 @@ void GraphScene::rebuild() {
         nodes_[id] = item;
     }
     for (const Connection& c : doc_.graph().data().connections()) addEdge(c);
+    retrackAll();  // once: each route depends on every node
     const std::string v = doc_.viewed();
     for (auto& [id, item] : nodes_) item->setViewed(id == v);
     syncing_ = false;
@@ -220,7 +221,6 @@ void GraphScene::addEdge(const Connection& c) {
     auto* e = new EdgeItem(c);
     addItem(e);
     edges_[c.to] = e;
-    retrackAll();
 }
 
 void GraphScene::nodeAdded(const Graph& g, const std::string& id) {
@@ -248,7 +248,10 @@ void GraphScene::nodeMoved(const Graph& g, const std::string& id) {
     if (item && n && item->pos() != QPointF(n->position.x, n->position.y)) item->setPos(n->position.x, n->position.y);
 }
 
-void GraphScene::connectionAdded(const Graph&, const Connection& c) { addEdge(c); }
+void GraphScene::connectionAdded(const Graph&, const Connection& c) {
+    addEdge(c);
+    retrackAll();  // a new output may shift the other outputs' lanes
+}
 
 void GraphScene::connectionRemoved(const Graph&, const Connection& c) {
     auto it = edges_.find(c.to);

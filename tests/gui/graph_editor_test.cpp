@@ -257,6 +257,9 @@ TEST_F(GraphEditorTest, CtrlDAndAltDDuplicateWithoutTouchingTheClipboard) {
     ASSERT_TRUE(graph().data().findNode("sel2"));
     EXPECT_EQ(graph().data().sourceOf({"sel2", "envmap"})->str(), "env2.envmap");
     EXPECT_EQ(QApplication::clipboard()->text(), "kept");
+    ASSERT_TRUE(w_->document().undo());  // each duplicate is one step
+    EXPECT_FALSE(graph().data().findNode("env2") || graph().data().findNode("sel2"));
+    EXPECT_TRUE(graph().data().findNode("sel1"));
 }
 
 TEST_F(GraphEditorTest, CtrlCAndCtrlVInATextFieldStayTheFields) {
