@@ -6,8 +6,8 @@ namespace envy::nodes {
 
 /// Each pane's smallest size: no splitter drag makes a pane smaller (none can vanish).
 struct PaneMinimums {
-    static constexpr int kViewerWidth = 240, kViewerHeight = 160;
-    static constexpr int kGraphHeight = 160;
+    static constexpr int kViewerWidth = 240, kViewerHeight = 130;
+    static constexpr int kGraphHeight = 130;
     static constexpr int kParamsWidth = 280;
 };
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ with clang (ASan + UBSan) and runs each for SECONDS
+# Builds the libFuzzer targets of tests/fuzz/ with clang (ASan + UBSan) and runs each for SECONDS
 # (default 60) from a seed corpus of the project's own files; prints executions and findings
 # per target (docs/reliability.md has the last results). With --regressions it only replays
-# the saved inputs of fuzz/regressions/ and the seeds once (quick: for ./test.sh and CI).
+# the saved inputs of tests/fuzz/regressions/ and the seeds once (quick: for ./test.sh and CI).
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: off ply stl scene strokes
 #   scripts/fuzz.sh --regressions
@@ -17,7 +17,7 @@ TARGETS=("$@")
 
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (scripts/setup.sh installs clang)" >&2; exit 1; }
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
-  CXX=clang++ cmake -S "$ROOT/fuzz" -B "$BUILD" -DCMAKE_BUILD_TYPE=None >/dev/null
+  CXX=clang++ cmake -S "$ROOT/tests/fuzz" -B "$BUILD" -DCMAKE_BUILD_TYPE=None >/dev/null
 fi
 cmake --build "$BUILD" -j"$(nproc)" --target $(printf 'fuzz_%s ' "${TARGETS[@]}") >/dev/null
 
@@ -49,7 +49,7 @@ for t in "${TARGETS[@]}"; do
   mkdir -p "$BUILD/findings"
   log="$BUILD/fuzz_$t.log"
   inputs=("$BUILD/corpus/$t")
-  [ -d "$ROOT/fuzz/regressions/$t" ] && inputs+=("$ROOT/fuzz/regressions/$t")
+  [ -d "$ROOT/tests/fuzz/regressions/$t" ] && inputs+=("$ROOT/tests/fuzz/regressions/$t")
   if [ "$MODE" = replay ]; then
     args=(-runs=0)
   else

@@ -20,6 +20,7 @@ SHOTS=(
   "gui-window.png      --size 1280x800 --select sky_tint"
   "gui-strokes.png     --size 1280x800 --select sun_select"
   "gui-params.png      --size 960x600 --select env --scale 0.75"
+  "gui-mapview.png     --size 1280x800 --select shadow_select --map-view hemispheres --layer fg"
 )
 
 run() {

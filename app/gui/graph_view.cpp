@@ -554,7 +554,9 @@ GraphView::GraphView(GraphScene* scene, QWidget* parent) : QGraphicsView(scene, 
     action("Cu&t nodes", {QKeySequence("Ctrl+X")}, [this] { scene_->cutSelection(); });
     action("&Paste nodes", {QKeySequence("Ctrl+V")}, [this] { scene_->paste(); });
     action("D&uplicate nodes", {QKeySequence("Ctrl+D"), QKeySequence("Alt+D")}, [this] { scene_->duplicateSelection(); });
-    action("&Frame selected (or all)", {QKeySequence(Qt::Key_F)}, [this] { frameSelection(); });
+    // F itself is the viewer menu's Fit, which frames the nodes while the node graph has the
+    // focus (viewer_bar.cpp): two F shortcuts would be ambiguous and neither would fire.
+    action("&Frame selected (or all)\tF", {}, [this] { frameSelection(); });
 }
 
 void GraphView::zoomAbout(double z, QPoint anchor) {

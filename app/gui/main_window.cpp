@@ -70,6 +70,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         if (m->menu() && m->text() == "&Window") m->menu()->addAction(feedback_->messages()->toggleViewAction());
     connect(feedback_->messages(), &MessagesPanel::nodeActivated, this, [this](const QString& id) { doc_->select(id.toStdString()); });
     connect(feedback_, &EvalFeedback::resumeRequested, this, [this] { updatePreview(); });
+    // Cancel stops the map view's evaluation too: it shares the evaluator, so a precompute it
+    // started would go on and the render's next request would wait on it without progress.
+    connect(feedback_->progressBar(), &ProgressBar::cancelRequested, this, [this] { split_->mapPreview().cancel(); });
     addToolBar(mapBar_);
 
     updateTimer_.setSingleShot(true);
@@ -239,8 +242,12 @@ void MainWindow::scheduleUpdate() {
 }
 
 void MainWindow::updatePreview() {
-    const auto [node, output] = doc_->shownOutput();
+    auto [node, output] = doc_->shownOutput();
     viewerBar_->refreshCompare();
+    // A selected stroke node with no Render downstream to paint on: the viewer says so rather
+    // than show another image that strokes could not be painted on.
+    if (const Node* n = doc_->graph().data().findNode(doc_->selected()); n && takesStrokes(n->type->id))
+        if (strokeCanvasOf(doc_->graph().data(), n->id, doc_->viewed()).render.empty()) node.clear();
     if (node.empty()) {
         preview_->cancel();
         feedback_->idle();

@@ -45,6 +45,11 @@ SplitViewer::SplitViewer(Viewer& viewer, Preview& preview, MapViewBar& bar, QWid
     connect(&preview_, &Preview::updated, this, [this](const PreviewUpdate& u) {
         shownRender_ = u.error.isEmpty() ? u.value : nullptr;
         shownRenderNode_ = u.node;
+        // The map waited for the render (see request()): now its upstream is computed or cached.
+        if (mapAfterRender_ && u.node.toStdString() == plan_.renderNode) {
+            mapAfterRender_ = false;
+            requestMap();
+        }
     });
     connect(&bar_, &MapViewBar::changed, this, [this] {
         map_->setVisible(bar_.mapShown());
@@ -82,6 +87,13 @@ void SplitViewer::request(const Graph& graph, const std::string& node, const std
     } else {
         preview_.request(plan_.graph, graph.revision(), plan_.renderNode, "image", frame);
         if (!plan_.renderNote.empty()) readout_->setText(QString::fromStdString(plan_.renderNote));
+        // The map is asked for once the render's result is in. Both share one evaluator and
+        // mostly one upstream: asked at once, the map's worker could start a transport
+        // precompute that the render then waits on, with no progress shown and a Cancel that
+        // does not reach it. Afterwards the map's inputs come from the cache.
+        mapAfterRender_ = true;
+        if (mapPreview_) mapPreview_->cancel();
+        return;
     }
     requestMap();
 }

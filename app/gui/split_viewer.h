@@ -68,6 +68,7 @@ private:
     QLabel* readout_;
     nodes::RenderPixelQuery pixelQuery_;
     nodes::ViewPlan plan_;
+    bool mapAfterRender_ = false;  ///< the map is requested when the render's result arrives
     int frame_ = 1;
     nodes::ValuePtr shownRender_;  ///< the Image value on the viewer (linear pixels)
     QString shownRenderNode_;

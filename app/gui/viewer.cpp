@@ -137,11 +137,14 @@ void Viewer::paintEvent(QPaintEvent*) {
         // The zoom, as a compositor's viewer shows it (100% is one image pixel per screen pixel).
         const QString zoom = QString("%1%2").arg(std::round(transform_.scale() * 1000) / 10).arg(fitted_ ? "% (fit)" : "%");
         const QRectF box(4, height() - 24, QFontMetricsF(p.font()).horizontalAdvance(zoom) + 12, 20);
+        // Only beside the image, never over it: what the viewer shows of the image is the image.
+        if (!box.intersects(imageRect())) {
         p.setPen(Qt::NoPen);
         p.setBrush(QColor(0, 0, 0, 150));
         p.drawRoundedRect(box, 3, 3);
         p.setPen(QColor(220, 220, 220));
         p.drawText(box, Qt::AlignCenter, zoom);
+        }
     }
     if (!error_.isEmpty()) {
         p.fillRect(rect(), QColor(0, 0, 0, 150));

@@ -16,6 +16,7 @@
 
 #include "app/gui/compare_preview.h"
 #include "app/gui/document.h"
+#include "app/gui/graph_view.h"
 #include "app/gui/preview.h"
 #include "app/gui/viewer.h"
 
@@ -133,7 +134,13 @@ void ViewerBar::buildBar(QMainWindow& window) {
 
 void ViewerBar::buildMenu(QMainWindow& window) {
     QMenu* menu = window.menuBar()->addMenu("&Viewer");
-    menu->addAction("&Fit", &viewer_, [this] { viewer_.fit(); }, QKeySequence(Qt::Key_F));
+    // F is Nuke's "fit" in both panes: with the focus in the node graph it frames the nodes
+    // (one application-wide shortcut, so the two never make the key ambiguous and dead).
+    menu->addAction("&Fit (in the node graph: frame the nodes)", &viewer_, [this] {
+        for (QWidget* w = QApplication::focusWidget(); w; w = w->parentWidget())
+            if (auto* graph = qobject_cast<GraphView*>(w)) return graph->frameSelection();
+        viewer_.fit();
+    }, QKeySequence(Qt::Key_F));
     // Numpad 1 as in Nuke; the plain 1 is slot 1.
     QAction* one = menu->addAction("&1:1 (one image pixel per screen pixel)", &viewer_, [this] { viewer_.oneToOne(); });
     // Keypad 1 reads as End with Num Lock off: both do it.

@@ -361,7 +361,7 @@ TEST_F(ShellTest, TheDefaultLayoutGivesTheGraphRoomAndNoPaneCanVanish) {
     // Window → Restore default layout brings it back.
     QAction* restore = menuAction("&Restore default layout");
     ASSERT_TRUE(restore);
-    QToolBar* bar = w_->findChild<QToolBar*>("display");
+    QToolBar* bar = w_->findChild<QToolBar*>("viewer");
     ASSERT_TRUE(bar);
     bar->toggleViewAction()->trigger();  // Window → Tool bars → Display, unticked
     ASSERT_FALSE(bar->isVisible());
