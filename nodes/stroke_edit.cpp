@@ -89,4 +89,15 @@ StrokeCanvas strokeCanvasOf(const GraphData& g, std::string_view node, std::stri
     return {renders.front(), ""};
 }
 
+StrokeFramePlan strokeFrameForPaint(const nlohmann::json& strokes, int frameParam, int firstFrame, int currentFrame) {
+    const int drawnOn = frameParam == 0 ? firstFrame : frameParam;
+    if (drawnOn == currentFrame) return {};
+    bool any = false;
+    if (strokes.is_object())
+        for (const auto& [group, list] : strokes.items()) any = any || (list.is_array() && !list.empty());
+    if (!any) return {currentFrame, ""};
+    return {std::nullopt, "its strokes are drawn on frame " + std::to_string(drawnOn) + ": go to frame " +
+                              std::to_string(drawnOn) + " to add strokes, or clear them to draw on this frame"};
+}
+
 }  // namespace envy::nodes

@@ -54,4 +54,15 @@ struct StrokeCanvas {
 /// has no scene connected, or feeds no such Render gets the reason.
 StrokeCanvas strokeCanvasOf(const GraphData& g, std::string_view node, std::string_view preferred = {});
 
+/// What painting a stroke at \p currentFrame does to a stroke node's `frame` parameter (§3.3:
+/// strokes are drawn on one frame, whose scene their transport is read at). \p frameParam is
+/// the parameter's value (0: the graph's first frame, \p firstFrame). Strokes so far empty:
+/// the frame becomes \p currentFrame (the returned value; nullopt when it already is). With
+/// strokes drawn on another frame the paint is refused: \p refusal says which frame to go to.
+struct StrokeFramePlan {
+    std::optional<int> setFrame;
+    std::string refusal;
+};
+StrokeFramePlan strokeFrameForPaint(const nlohmann::json& strokes, int frameParam, int firstFrame, int currentFrame);
+
 }  // namespace envy::nodes

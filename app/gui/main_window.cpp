@@ -304,7 +304,16 @@ void MainWindow::addStroke(const QString& group, const QVector<QPointF>& points,
     std::vector<Vec2> pts;
     for (const QPointF& p : points) pts.emplace_back(float(p.x()), float(p.y()));
     const QString id = qs(n->id);  // n goes when the parameter is set (nodes are copied on write)
+    // §3.3: the strokes belong to the frame they are drawn on (the node's `frame`).
+    std::optional<int> setFrame;
+    if (const int f = n->type->paramIndex("frame"); f >= 0) {
+        const int frameParam = std::get<int>(sampleParam(n->type->params[size_t(f)], n->params[size_t(f)], doc_->frame()));
+        const StrokeFramePlan plan = strokeFrameForPaint(j, frameParam, doc_->graph().data().frames.start, doc_->frame());
+        if (!plan.refusal.empty()) return status(QString("%1: %2").arg(id, qs(plan.refusal)));
+        setFrame = plan.setFrame;
+    }
     if (params_->node() != n->id) params_->showNode(n->id);
+    if (setFrame) params_->apply("frame", *setFrame);  // the same undo step as the stroke (one turn)
     if (params_->apply("strokes", JsonBlob(withStroke(j, group.toStdString(), pts, radius))))
         status(QString("%1: added an '%2' stroke").arg(id, group));
 }

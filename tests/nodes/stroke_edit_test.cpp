@@ -95,5 +95,23 @@ TEST(StrokeEdit, StrokesArePaintedOnTheRenderOfTheirSceneDownstream) {
     EXPECT_EQ(strokeCanvasOf(g.data(), "merge").error, "node 'merge': envy.Merge takes no strokes");
 }
 
+TEST(StrokeEdit, TheFirstStrokeSetsTheFrameAndLaterOnesMustBeOnIt) {
+    const nlohmann::json none = nlohmann::json::object();
+    // No strokes yet: painting on frame 5 of a graph starting at 1 moves the frame to 5.
+    StrokeFramePlan p = strokeFrameForPaint(none, 0, 1, 5);
+    ASSERT_TRUE(p.setFrame);
+    EXPECT_EQ(*p.setFrame, 5);
+    EXPECT_TRUE(p.refusal.empty());
+    // Already on that frame (0 means the first frame): nothing to change.
+    EXPECT_FALSE(strokeFrameForPaint(none, 0, 1, 1).setFrame);
+    EXPECT_FALSE(strokeFrameForPaint(none, 5, 1, 5).setFrame);
+    // Strokes drawn on frame 1, painting on 3: refused, naming the frame.
+    const nlohmann::json drawn = withStroke(none, "in", {Vec2(1, 2)}, 3);
+    p = strokeFrameForPaint(drawn, 0, 1, 3);
+    EXPECT_FALSE(p.setFrame);
+    EXPECT_NE(p.refusal.find("frame 1"), std::string::npos) << p.refusal;
+    EXPECT_TRUE(strokeFrameForPaint(drawn, 3, 1, 3).refusal.empty());
+}
+
 }  // namespace
 }  // namespace envy::nodes
