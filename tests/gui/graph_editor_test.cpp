@@ -16,6 +16,7 @@
 
 #include <filesystem>
 
+#include "tests/gui/event_wait.h"
 #include "app/gui/document.h"
 #include "app/gui/graph_view.h"
 #include "app/gui/main_window.h"
@@ -28,16 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace envy::nodes;
-
-bool waitUntil(const std::function<bool()>& done, int ms = 15000) {
-    QElapsedTimer t;
-    t.start();
-    while (!done() && t.elapsed() < ms) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(2);
-    }
-    return done();
-}
 
 /// row.envy: env → sel, then blur1 … blur8 in one row, and sel.layers → blur8.layers: a long
 /// wire past seven nodes, as in the demo graph. No Render node: nothing is evaluated.
@@ -62,11 +53,11 @@ protected:
         ASSERT_TRUE(w_->openFile(QString::fromStdString((dir_ / "row.envy").string()))) << w_->lastError().toStdString();
         w_->show();
         QApplication::setActiveWindow(w_.get());
-        ASSERT_TRUE(waitUntil([&] { return w_->isActiveWindow(); }));
+        ASSERT_TRUE(waitFor([&] { return w_->isActiveWindow(); }));
         view_ = w_->findChild<GraphView*>();
         ASSERT_TRUE(view_);
         view_->setFocus(Qt::MouseFocusReason);
-        ASSERT_TRUE(waitUntil([&] { return view_->hasFocus(); }));
+        ASSERT_TRUE(waitFor([&] { return view_->hasFocus(); }));
         QApplication::processEvents();  // the open's undo step closes
     }
     void TearDown() override { w_.reset(); }
@@ -168,7 +159,7 @@ TEST_F(GraphEditorTest, TabSearchAddsTheChosenTypeAfterTheSelectedNode) {
     key(Qt::Key_Tab);
     NodeSearchPopup* popup = view_->searchPopup();
     ASSERT_TRUE(popup->isVisible());
-    ASSERT_TRUE(waitUntil([&] { return popup->field()->hasFocus(); }));
+    ASSERT_TRUE(waitFor([&] { return popup->field()->hasFocus(); }));
     EXPECT_EQ(popup->list()->count(), int(graph().registry().types().size()));  // empty: every type
     QTest::keyClicks(popup->field(), "fill");
     EXPECT_EQ(popup->current(), "envy.FillIn");
@@ -268,7 +259,7 @@ TEST_F(GraphEditorTest, CtrlCAndCtrlVInATextFieldStayTheFields) {
     auto* field = qobject_cast<QLineEdit*>(w_->paramPanel().editor("file"));
     ASSERT_TRUE(field);
     field->setFocus(Qt::MouseFocusReason);
-    ASSERT_TRUE(waitUntil([&] { return field->hasFocus(); }));
+    ASSERT_TRUE(waitFor([&] { return field->hasFocus(); }));
     field->setText("sky.exr");
     field->selectAll();
     const uint64_t rev = graph().revision();

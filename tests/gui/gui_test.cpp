@@ -25,6 +25,7 @@
 #include "app/gui/param_panel.h"
 #include "app/gui/viewer.h"
 #include "nodes/graph_file.h"
+#include "tests/gui/event_wait.h"
 #include "tests/nodes/tiny_scene.h"
 
 namespace envy::gui {
@@ -33,17 +34,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace envy::nodes;
-
-/// Runs the event loop until \p done or \p ms pass; returns done().
-bool waitFor(const std::function<bool()>& done, int ms = 15000) {
-    QElapsedTimer t;
-    t.start();
-    while (!done() && t.elapsed() < ms) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(2);
-    }
-    return done();
-}
 
 /// A folder with the tiny scene and sky, and graph.envy: EnvMap and Scene → Select → Render.
 class GuiTest : public ::testing::Test {

@@ -25,6 +25,7 @@
 #include "app/gui/split_viewer.h"
 #include "app/gui/viewer.h"
 #include "nodes/graph_file.h"
+#include "tests/gui/event_wait.h"
 #include "tests/nodes/tiny_scene.h"
 
 namespace envy::gui {
@@ -33,16 +34,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace envy::nodes;
-
-bool waitFor(const std::function<bool()>& done, int ms = 20000) {
-    QElapsedTimer t;
-    t.start();
-    while (!done() && t.elapsed() < ms) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(2);
-    }
-    return done();
-}
 
 class MapViewGui : public ::testing::Test {
 protected:

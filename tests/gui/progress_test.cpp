@@ -30,6 +30,7 @@
 #include "app/gui/progress_bar.h"
 #include "app/gui/render_dialog.h"
 #include "app/gui/viewer.h"
+#include "tests/gui/event_wait.h"
 #include "tests/nodes/tiny_scene.h"
 
 namespace envy::gui {
@@ -38,16 +39,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace envy::nodes;
-
-bool waitFor(const std::function<bool()>& done, int ms = 20000) {
-    QElapsedTimer t;
-    t.start();
-    while (!done() && t.elapsed() < ms) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(2);
-    }
-    return done();
-}
 
 /// env, scene → sel → contrast → render → png (a WriteImage of frame.####.png).
 json graphJson(const fs::path& dir, const std::string& sceneFile, double alpha) {

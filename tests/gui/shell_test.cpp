@@ -35,6 +35,7 @@
 #include <fstream>
 #include <functional>
 
+#include "tests/gui/event_wait.h"
 #include "app/gui/document.h"
 #include "app/gui/graph_view.h"
 #include "app/gui/main_window.h"
@@ -52,16 +53,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace envy::nodes;
-
-bool waitUntil(const std::function<bool()>& done, int ms = 15000) {
-    QElapsedTimer t;
-    t.start();
-    while (!done() && t.elapsed() < ms) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(2);
-    }
-    return done();
-}
 
 /// Runs \p act on the next modal widget once it is up (a message box or a dialog that
 /// exec() shows), from inside its event loop; records its class name.
@@ -95,7 +86,7 @@ protected:
         ASSERT_TRUE(w_->openFile(path("graph.envy"))) << w_->lastError().toStdString();
         w_->show();
         QApplication::setActiveWindow(w_.get());
-        ASSERT_TRUE(waitUntil([&] { return w_->isActiveWindow(); }));
+        ASSERT_TRUE(waitFor([&] { return w_->isActiveWindow(); }));
     }
     void TearDown() override { w_.reset(); }
 
@@ -112,7 +103,7 @@ protected:
     /// Gives \p widget the keyboard focus, as a click on it would.
     void focus(QWidget* widget) {
         widget->setFocus(Qt::MouseFocusReason);
-        ASSERT_TRUE(waitUntil([&] { return widget->hasFocus(); })) << widget->metaObject()->className();
+        ASSERT_TRUE(waitFor([&] { return widget->hasFocus(); })) << widget->metaObject()->className();
     }
 
     static inline fs::path dir_;
@@ -381,7 +372,7 @@ TEST_F(ShellTest, TheLayoutIsRememberedBetweenSessionsInTheTestsOwnSettings) {
     session->rememberLayout();  // nothing saved yet: the default
     session->resize(1300, 900);
     session->show();
-    ASSERT_TRUE(waitUntil([&] { return session->leftSplitter().height() > 0; }));
+    ASSERT_TRUE(waitFor([&] { return session->leftSplitter().height() > 0; }));
     QApplication::processEvents();
     session->leftSplitter().setSizes({300, 450});
     session->mainSplitter().setSizes({900, 380});

@@ -31,6 +31,7 @@
 #include "app/gui/viewer_bar.h"
 #include "nodes/graph_file.h"
 #include "nodes/stroke_edit.h"
+#include "tests/gui/event_wait.h"
 #include "tests/nodes/tiny_scene.h"
 
 // QtGui's own entry for key shortcuts, the one QTest::keyClick uses: true if a shortcut took
@@ -52,16 +53,6 @@ void typeKey(QWidget* w, int k, const QString& text, Qt::KeyboardModifiers mods 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace envy::nodes;
-
-bool waitFor(const std::function<bool()>& done, int ms = 20000) {
-    QElapsedTimer t;
-    t.start();
-    while (!done() && t.elapsed() < ms) {
-        QApplication::processEvents(QEventLoop::AllEvents, 10);
-        QThread::msleep(2);
-    }
-    return done();
-}
 
 /// The tiny scene: EnvMap and Scene → Select → Render ("render", the sum) and "fg" (the
 /// foreground only, so A and B of a wipe differ).
