@@ -57,7 +57,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     buildPanes();  // window_layout.cpp
 
     evalLabel_ = new QLabel;
-    statusBar()->addWidget(split_->readout(), 1);
+    // Permanent, so status messages (left) never draw over the hover readout.
+    statusBar()->addPermanentWidget(split_->readout(), 1);
     statusBar()->addPermanentWidget(evalLabel_);
     buildMenus();
     buildToolBars();
@@ -73,7 +74,6 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     // Cancel stops the map view's evaluation too: it shares the evaluator, so a precompute it
     // started would go on and the render's next request would wait on it without progress.
     connect(feedback_->progressBar(), &ProgressBar::cancelRequested, this, [this] { split_->mapPreview().cancel(); });
-    addToolBar(mapBar_);
 
     updateTimer_.setSingleShot(true);
     updateTimer_.setInterval(0);
@@ -201,6 +201,9 @@ void MainWindow::buildToolBars() {
     viewer_->setBrushRadius(radius_->value());
     strokes->addAction("Clear strokes", this, [this] { clearStrokes(); });
     strokes->addAction("View", this, [this] { viewSelected(); })->setToolTip("show the selected node's image when nothing with an image is selected (V)");
+    // The map view's bar shares the first row with the short strokes bar: after the viewer bar
+    // (a row of its own) its layer and overlay controls fell behind » even at 1600 px.
+    addToolBar(mapBar_);
 
     viewerBar_ = new ViewerBar(*this, *doc_, *preview_, *viewer_, *graphView_, *radius_);
 
